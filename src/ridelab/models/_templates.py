@@ -20,179 +20,120 @@ Conventions (ISO 8855 axes: x forward, y left, z up)
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 
 import numpy as np
 
 from .._errors import ModelError
-from ._linear import (
-    Channel,
-    Element,
-    Inertia,
-    LinearModel,
-    assemble,
-    element_channels,
-    make_channel,
+from ._linear import LinearModel, make_channel
+from ._structure import (
+    AntiRollBar,
+    Connection,
+    Point,
+    Quantity,
+    RigidBody,
+    RoadInput,
+    Structure,
+    lower,
 )
-from ._vehicle import Corner, Vehicle
+from ._vehicle import FIELD_UNITS, Vehicle
 
-__all__ = ["body_point_channels", "build_model"]
-
-_RATE_UNIT = {"m": "m/s", "rad": "rad/s"}
-_ACC_UNIT = {"m": "m/s^2", "rad": "rad/s^2"}
+__all__ = ["body_point_channels", "build_model", "template_structure"]
 
 
-def _unit_vector(n: int, index: int) -> np.ndarray:
-    vector = np.zeros(n)
-    vector[index] = 1.0
-    return vector
+def _quantity(vehicle: Vehicle, name: str, symbol: str, factor: float = 1.0) -> Quantity:
+    """Return the vehicle parameter ``name`` (``"front.spring_rate"``) as a Quantity."""
+    return Quantity(
+        name, vehicle.parameters()[name], symbol, FIELD_UNITS[name.split(".")[1]][0], factor
+    )
 
 
-def _coordinate_channels(coordinates: list[str], units: list[str], m: int) -> list[Channel]:
-    n = len(coordinates)
-    channels = []
-    for i, (label, unit) in enumerate(zip(coordinates, units, strict=True)):
-        e = _unit_vector(n, i)
-        channels += [
-            make_channel(label, unit, n, m, displacement=e, description=f"{label} displacement"),
-            make_channel(
-                f"{label}_velocity", _RATE_UNIT[unit], n, m, velocity=e, description="rate"
-            ),
-            make_channel(
-                f"{label}_acceleration",
-                _ACC_UNIT[unit],
-                n,
-                m,
-                acceleration=e,
-                description="acceleration",
-            ),
-        ]
-    return channels
+def _axle(
+    vehicle: Vehicle,
+    corner: str,
+    params: str,
+    symbols: tuple[str, str, str, str],
+    *,
+    body_point: str,
+    wheel: str | None,
+) -> list[Connection]:
+    """Return the suspension (and tyre, with a wheel) of ``corner``, parameters of ``params``.
 
-
-class _Builder:
-    """Collects coordinates, inertias and elements of one template."""
-
-    def __init__(self, coordinates: tuple[str, ...], inputs: list[str]) -> None:
-        self.coordinates = list(coordinates)
-        self.units = ["rad" if c in ("body.pitch", "body.roll") else "m" for c in coordinates]
-        self.inputs = inputs
-        self.positions: list[tuple[float, float]] = []
-        self.inertias: list[Inertia] = []
-        self.elements: list[Element] = []
-        self.channels: list[Channel] = []
-
-    @property
-    def n(self) -> int:
-        return len(self.coordinates)
-
-    def q(self, coefficients: dict[str, float]) -> np.ndarray:
-        row = np.zeros(self.n)
-        for label, value in coefficients.items():
-            row[self.coordinates.index(label)] += value
-        return row
-
-    def r(self, label: str | None) -> np.ndarray:
-        row = np.zeros(len(self.inputs))
-        if label is not None:
-            row[self.inputs.index(label)] = 1.0
-        return row
-
-    def inertia(self, label: str, value: float, coordinate: str) -> None:
-        kind = "rotational" if coordinate in ("body.pitch", "body.roll") else "mass"
-        self.inertias.append(Inertia(label, value, self.q({coordinate: 1.0}), kind))
-
-    def road_channel(self, corner: str, x: float = 0.0, y: float = 0.0) -> None:
-        """Add the ``<corner>.road`` channel; the input acts at ``(x, y)`` [m]."""
-        self.positions.append((x, y))
-        m = len(self.inputs)
-        self.channels.append(
-            make_channel(
-                f"{corner}.road",
-                "m",
-                self.n,
-                m,
-                road=self.r(f"{corner}.road"),
-                description="road elevation under the tyre, up positive",
-            )
-        )
-
-    def suspension(
-        self,
-        corner: str,
-        params: Corner,
-        body_point: dict[str, float],
-        wheel: str | None,
-        *,
-        forces_ground: bool = False,
-    ) -> None:
-        """Spring-damper between a body point and a wheel (or the road if ``wheel`` is None)."""
-        minus_body = {label: -value for label, value in body_point.items()}
-        if wheel is not None:
-            minus_body[wheel] = minus_body.get(wheel, 0.0) + 1.0
-        element = Element(
+    ``symbols`` names the spring rate, damping, tyre rate and tyre damping.
+    """
+    q = functools.partial(_quantity, vehicle)
+    k, c, kt, ct = symbols
+    parts = [
+        Connection(
             f"{corner}.suspension",
             "suspension",
-            params.spring_rate,
-            params.damping,
-            self.q(minus_body),
-            self.r(None if wheel else f"{corner}.road"),
+            body_point,
+            wheel or f"{corner}.road",
+            q(f"{params}.spring_rate", k),
+            q(f"{params}.damping", c),
+            (f"{corner}.suspension_deflection", f"{corner}.suspension_force"),
+            ground_force="" if wheel else f"{corner}.tire_force",
         )
-        self.elements.append(element)
-        deflection, force = element_channels(
-            element,
-            self.n,
-            len(self.inputs),
-            f"{corner}.suspension_deflection",
-            f"{corner}.suspension_force",
-        )
-        self.channels += [deflection, force]
-        if forces_ground:  # no wheel: the suspension force is the force on the ground
-            self.channels.append(
-                Channel(
-                    f"{corner}.tire_force",
-                    "N",
-                    force.displacement,
-                    force.velocity,
-                    force.acceleration,
-                    force.road,
-                    force.road_rate,
-                    "dynamic force on the road (no wheel mass: the suspension force), "
-                    "compression positive",
-                    force.element,
-                )
+    ]
+    if wheel is not None:
+        tire_damping = vehicle.parameters().get(f"{params}.tire_damping", 0.0)
+        parts.append(
+            Connection(
+                f"{corner}.tire",
+                "tire",
+                wheel,
+                f"{corner}.road",
+                q(f"{params}.tire_rate", kt),
+                q(f"{params}.tire_damping", ct) if tire_damping > 0 else None,
+                (f"{corner}.tire_deflection", f"{corner}.tire_force"),
             )
-
-    def tire(self, corner: str, params: Corner, wheel: str) -> None:
-        element = Element(
-            f"{corner}.tire",
-            "tire",
-            params.tire_rate,
-            params.tire_damping,
-            self.q({wheel: -1.0}),
-            self.r(f"{corner}.road"),
         )
-        self.elements.append(element)
-        self.channels += element_channels(
-            element, self.n, len(self.inputs), f"{corner}.tire_deflection", f"{corner}.tire_force"
+    return parts
+
+
+def _pitch_plane(vehicle: Vehicle, *, wheels: bool) -> Structure:
+    """Return the bounce-pitch (``wheels=False``) or half car: a body on two axles."""
+    q = functools.partial(_quantity, vehicle)
+    points, bodies, inputs, connections = [], [], [], []
+    coordinate_symbols = {"body.bounce": "z", "body.pitch": "theta"}
+    input_symbols = {}
+    for axle, symbol, sign in (("front", "a", 1.0), ("rear", "b", -1.0)):
+        s = axle[0]
+        x = q(f"{axle}.distance_to_cg", symbol, sign)
+        points.append(Point(axle, x))
+        inputs.append(RoadInput(f"{axle}.road", x))
+        input_symbols[f"{axle}.road"] = f"r_{s}"
+        if wheels:
+            bodies.append(RigidBody(axle, ("hop",), mass=q(f"{axle}.unsprung_mass", f"m_u{s}")))
+            coordinate_symbols[f"{axle}.hop"] = f"z_u{s}"
+        connections += _axle(
+            vehicle,
+            axle,
+            axle,
+            (f"k_{s}", f"c_{s}", f"k_t{s}", f"c_t{s}"),
+            body_point=f"body.{axle}",
+            wheel=axle if wheels else None,
         )
+    body = RigidBody(
+        "body",
+        ("bounce", "pitch"),
+        mass=q("body.mass", "m"),
+        pitch_inertia=q("body.pitch_inertia", "J_y"),
+        points=tuple(points),
+    )
+    return Structure(
+        vehicle.name,
+        vehicle.template,
+        (body, *bodies),
+        tuple(inputs),
+        tuple(connections),
+        coordinate_symbols=coordinate_symbols,
+        input_symbols=input_symbols,
+    )
 
-    def build(self, vehicle: Vehicle) -> LinearModel:
-        channels = _coordinate_channels(self.coordinates, self.units, len(self.inputs))
-        return assemble(
-            self.coordinates,
-            self.units,
-            self.inputs,
-            self.inertias,
-            self.elements,
-            channels + self.channels,
-            name=vehicle.name,
-            template=vehicle.template,
-            input_positions=self.positions,
-        )
 
-
-def quarter_car(vehicle: Vehicle) -> LinearModel:
+def quarter_car(vehicle: Vehicle) -> Structure:
     r"""Lower a ``quarter-car`` vehicle.
 
     ::
@@ -215,18 +156,31 @@ def quarter_car(vehicle: Vehicle) -> LinearModel:
     Equations: ``m_s z_s'' = k_s (z_u - z_s) + c_s (z_u' - z_s')`` and
     ``m_u z_u'' = -k_s (z_u - z_s) - c_s (z_u' - z_s') + k_t (r - z_u) + c_t (r' - z_u')``.
     """
-    wheel = vehicle.wheel
-    assert wheel is not None  # guaranteed by Vehicle's validation
-    b = _Builder(vehicle.spec.dof, ["wheel.road"])
-    b.inertia("body.mass", vehicle.body.mass, "body.bounce")
-    b.inertia("wheel.unsprung_mass", wheel.unsprung_mass, "wheel.hop")
-    b.road_channel("wheel")
-    b.suspension("wheel", wheel, {"body.bounce": 1.0}, "wheel.hop")
-    b.tire("wheel", wheel, "wheel.hop")
-    return b.build(vehicle)
+    q = functools.partial(_quantity, vehicle)
+    return Structure(
+        vehicle.name,
+        vehicle.template,
+        (
+            RigidBody("body", ("bounce",), mass=q("body.mass", "m_s")),
+            RigidBody("wheel", ("hop",), mass=q("wheel.unsprung_mass", "m_u")),
+        ),
+        (RoadInput("wheel.road"),),
+        tuple(
+            _axle(
+                vehicle,
+                "wheel",
+                "wheel",
+                ("k_s", "c_s", "k_t", "c_t"),
+                body_point="body",
+                wheel="wheel",
+            )
+        ),
+        coordinate_symbols={"body.bounce": "z_s", "wheel.hop": "z_u"},
+        input_symbols={"wheel.road": "r"},
+    )
 
 
-def bounce_pitch(vehicle: Vehicle) -> LinearModel:
+def bounce_pitch(vehicle: Vehicle) -> Structure:
     r"""Lower a ``bounce-pitch`` vehicle (Palli et al. 2022's half car, no wheel masses).
 
     ::
@@ -246,21 +200,10 @@ def bounce_pitch(vehicle: Vehicle) -> LinearModel:
     spring-damper acts between its body point and the road, so the
     ``<corner>.tire_force`` channel is the suspension force.
     """
-    front, rear = vehicle.front, vehicle.rear
-    assert front is not None and rear is not None
-    b = _Builder(vehicle.spec.dof, ["front.road", "rear.road"])
-    b.inertia("body.mass", vehicle.body.mass, "body.bounce")
-    b.inertia("body.pitch_inertia", vehicle.body.pitch_inertia, "body.pitch")
-    for name, corner, x in (
-        ("front", front, front.distance_to_cg),
-        ("rear", rear, -rear.distance_to_cg),
-    ):
-        b.road_channel(name, x)
-        b.suspension(name, corner, {"body.bounce": 1.0, "body.pitch": -x}, None, forces_ground=True)
-    return b.build(vehicle)
+    return _pitch_plane(vehicle, wheels=False)
 
 
-def half_car(vehicle: Vehicle) -> LinearModel:
+def half_car(vehicle: Vehicle) -> Structure:
     r"""Lower a ``half-car`` vehicle: bounce, pitch and two wheel hops (4 DOF).
 
     ::
@@ -281,23 +224,10 @@ def half_car(vehicle: Vehicle) -> LinearModel:
     Values are per axle (both wheels together). The axle points move
     ``z - a theta`` (front) and ``z + b theta`` (rear).
     """
-    front, rear = vehicle.front, vehicle.rear
-    assert front is not None and rear is not None
-    b = _Builder(vehicle.spec.dof, ["front.road", "rear.road"])
-    b.inertia("body.mass", vehicle.body.mass, "body.bounce")
-    b.inertia("body.pitch_inertia", vehicle.body.pitch_inertia, "body.pitch")
-    for name, corner, x in (
-        ("front", front, front.distance_to_cg),
-        ("rear", rear, -rear.distance_to_cg),
-    ):
-        b.inertia(f"{name}.unsprung_mass", corner.unsprung_mass, f"{name}.hop")
-        b.road_channel(name, x)
-        b.suspension(name, corner, {"body.bounce": 1.0, "body.pitch": -x}, f"{name}.hop")
-        b.tire(name, corner, f"{name}.hop")
-    return b.build(vehicle)
+    return _pitch_plane(vehicle, wheels=True)
 
 
-def full_car(vehicle: Vehicle) -> LinearModel:
+def full_car(vehicle: Vehicle) -> Structure:
     r"""Lower a ``full-car`` vehicle: bounce, pitch, roll and four wheel hops (7 DOF).
 
     ::
@@ -317,52 +247,58 @@ def full_car(vehicle: Vehicle) -> LinearModel:
     body and the axle, ``phi - (z_left - z_right) / t``. The corner at
     ``(x, y)`` moves ``z - x theta + y phi`` with ``y = +t/2`` on the left.
     """
-    front, rear = vehicle.front, vehicle.rear
-    assert front is not None and rear is not None
-    corners = ("front_left", "front_right", "rear_left", "rear_right")
-    b = _Builder(vehicle.spec.dof, [f"{c}.road" for c in corners])
-    b.inertia("body.mass", vehicle.body.mass, "body.bounce")
-    b.inertia("body.pitch_inertia", vehicle.body.pitch_inertia, "body.pitch")
-    b.inertia("body.roll_inertia", vehicle.body.roll_inertia, "body.roll")
-    for axle, params, x in (
-        ("front", front, front.distance_to_cg),
-        ("rear", rear, -rear.distance_to_cg),
-    ):
-        for side, sign in (("left", 1.0), ("right", -1.0)):
-            name = f"{axle}_{side}"
-            y = sign * params.track_width / 2.0
-            b.inertia(f"{name}.unsprung_mass", params.unsprung_mass, f"{name}.hop")
-            b.road_channel(name, x, y)
-            b.suspension(
+    q = functools.partial(_quantity, vehicle)
+    points, bodies, inputs, connections = [], [], [], []
+    coordinate_symbols = {"body.bounce": "z", "body.pitch": "theta", "body.roll": "phi"}
+    input_symbols = {}
+    for axle, sign_x in (("front", 1.0), ("rear", -1.0)):
+        s = axle[0]
+        x = q(f"{axle}.distance_to_cg", "a" if axle == "front" else "b", sign_x)
+        for side, sign_y in (("left", 1.0), ("right", -1.0)):
+            name, tag = f"{axle}_{side}", f"{s}{side[0]}"
+            y = q(f"{axle}.track_width", f"t_{s}", sign_y / 2.0)
+            points.append(Point(name, x, y))
+            bodies.append(RigidBody(name, ("hop",), mass=q(f"{axle}.unsprung_mass", f"m_u{s}")))
+            inputs.append(RoadInput(f"{name}.road", x, y))
+            coordinate_symbols[f"{name}.hop"] = f"z_u{tag}"
+            input_symbols[f"{name}.road"] = f"r_{tag}"
+            connections += _axle(
+                vehicle,
                 name,
-                params,
-                {"body.bounce": 1.0, "body.pitch": -x, "body.roll": y},
-                f"{name}.hop",
+                axle,
+                (f"k_{s}", f"c_{s}", f"k_t{s}", f"c_t{s}"),
+                body_point=f"body.{name}",
+                wheel=name,
             )
-            b.tire(name, params, f"{name}.hop")
-        if params.anti_roll_rate > 0:
-            t = params.track_width
-            b.elements.append(
-                Element(
+        if vehicle.parameters()[f"{axle}.anti_roll_rate"] > 0:
+            connections.append(
+                AntiRollBar(
                     f"{axle}.anti_roll_bar",
-                    "anti_roll",
-                    params.anti_roll_rate,
-                    0.0,
-                    b.q(
-                        {
-                            "body.roll": 1.0,
-                            f"{axle}_left.hop": -1.0 / t,
-                            f"{axle}_right.hop": 1.0 / t,
-                        }
-                    ),
-                    b.r(None),
-                    deflection_unit="rad",
+                    f"{axle}_left.suspension",
+                    f"{axle}_right.suspension",
+                    q(f"{axle}.anti_roll_rate", f"k_ar{s}"),
                 )
             )
-    return b.build(vehicle)
+    body = RigidBody(
+        "body",
+        ("bounce", "pitch", "roll"),
+        mass=q("body.mass", "m"),
+        pitch_inertia=q("body.pitch_inertia", "J_y"),
+        roll_inertia=q("body.roll_inertia", "J_x"),
+        points=tuple(points),
+    )
+    return Structure(
+        vehicle.name,
+        vehicle.template,
+        (body, *bodies),
+        tuple(inputs),
+        tuple(connections),
+        coordinate_symbols=coordinate_symbols,
+        input_symbols=input_symbols,
+    )
 
 
-_BUILDERS: dict[str, Callable[[Vehicle], LinearModel]] = {
+_BUILDERS: dict[str, Callable[[Vehicle], Structure]] = {
     "quarter-car": quarter_car,
     "bounce-pitch": bounce_pitch,
     "half-car": half_car,
@@ -392,6 +328,20 @@ def build_model(vehicle: Vehicle) -> LinearModel:
     >>> model = build_model(load_vehicle("palli2022-innova"))
     >>> model.coordinates
     ('body.bounce', 'body.pitch')
+    """
+    return lower(template_structure(vehicle))
+
+
+def template_structure(vehicle: Vehicle) -> Structure:
+    """Return a vehicle's parts: its bodies, points, road inputs and connections.
+
+    Parameters are :class:`~ridelab.models._structure.Quantity` objects named as
+    in :meth:`Vehicle.parameters` (``"front.spring_rate"`` ...), with the
+    symbols of the template's docstring (``k_f``, ``c_f``, ``a``, ``b`` ...).
+
+    Returns
+    -------
+    Structure
     """
     return _BUILDERS[vehicle.template](vehicle)
 
