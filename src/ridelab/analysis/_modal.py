@@ -267,6 +267,8 @@ def _group(coordinate: str) -> tuple[str, str | None]:
             if owner.endswith(f"_{side}"):
                 return f"{owner[: -len(side) - 1]} hop", side
         return f"{owner} hop", None
+    if quantity in ("bounce", "pitch", "roll", "vertical"):  # another body of a user model
+        return f"{owner} {quantity}", None
     return coordinate, None
 
 

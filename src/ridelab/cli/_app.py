@@ -71,11 +71,26 @@ def check_command(
     file: Annotated[str, typer.Argument(help="The vehicle file (.toml) or a preset name.")],
 ) -> None:
     """Validate a vehicle file and print its parameters in SI units."""
-    from ..models._files import load_vehicle
+    from ..models._files import load_model, load_structure, load_vehicle
     from ..models._vehicle import FIELD_UNITS
 
-    vehicle = load_vehicle(file)
+    structure = load_structure(file)
     console = _console()
+    if not structure.template:  # a user-defined model: its parts and parameters
+        model = load_model(file)
+        console.print(
+            f"{file}: valid user-defined model" + (f", {structure.name}" if structure.name else "")
+        )
+        console.print(f"coordinates: {', '.join(model.coordinates)}")
+        console.print(f"road inputs: {', '.join(model.inputs) or 'none'}")
+        table = Table(title_justify="left")
+        for column in ("parameter", "value", "unit", "symbol"):
+            table.add_column(column, overflow="fold")
+        for q in structure.quantities():
+            table.add_row(q.name, repr(q.value), q.unit, q.symbol)
+        console.print(table)
+        return
+    vehicle = load_vehicle(file)
     console.print(
         f"{file}: valid {vehicle.template}" + (f", {vehicle.name}" if vehicle.name else "")
     )
@@ -101,6 +116,50 @@ def check_command(
     console.print(table)
 
 
+@app.command("derive")
+def derive_command(
+    vehicle: VehicleArgument = None,
+    latex: Annotated[bool, typer.Option("--latex", help="Print LaTeX (amsmath).")] = False,
+    matrices: Annotated[
+        bool, typer.Option("--matrices", help="Also print M, C, K, Kr and Cr.")
+    ] = False,
+    polynomial: Annotated[
+        bool,
+        typer.Option(
+            "--polynomial",
+            help="Also print det(M s^2 + C s + K), its roots and (up to 2 DOF) the "
+            "transfer functions.",
+        ),
+    ] = False,
+    as_json: Annotated[
+        bool, typer.Option("--json", help="Print the matrices as SymPy strings, as JSON.")
+    ] = False,
+) -> None:
+    """Equations of motion by Lagrange's method (T, U, D), symbolically."""
+    from ..models._files import load_structure
+    from ..models._structure import lower
+    from ..symbolic._derive import derive
+    from ..symbolic._format import to_latex, to_text
+
+    structure = load_structure(vehicle)
+    derivation = derive(structure)
+    try:
+        lower(structure)
+    except RidelabError as exc:  # e.g. a rigid-body mode: the equations still hold
+        sys.stderr.write(f"ridelab: note: {exc}\n")
+    if as_json:
+        data = derivation.to_dict()
+        if polynomial:
+            poly = derivation.characteristic_polynomial(symbolic=False)
+            data["characteristic_polynomial"] = [float(c) for c in poly.all_coeffs()]
+            data["roots"] = [[r.real, r.imag] for r in derivation.roots()]
+        sys.stdout.write(json.dumps(data, indent=2) + "\n")
+    elif latex:
+        sys.stdout.write(to_latex(derivation, matrices=matrices, polynomial=polynomial))
+    else:
+        sys.stdout.write(to_text(derivation, matrices=matrices, polynomial=polynomial))
+
+
 def _phasor(magnitude: float, phase: float) -> str:
     return f"{magnitude:.4g} ∠ {phase:+.1f}°"
 
@@ -112,17 +171,16 @@ def modes_command(
 ) -> None:
     """Eigenvalues, natural frequencies, damping ratios, mode shapes and nodes."""
     from ..analysis._modal import modal_analysis
-    from ..models._files import load_vehicle
-    from ..models._templates import build_model
+    from ..models._files import load_model
 
-    result = modal_analysis(build_model(load_vehicle(vehicle)))
+    result = modal_analysis(load_model(vehicle))
     if as_json:
         sys.stdout.write(json.dumps(result.to_dict(), indent=2) + "\n")
         return
     console = _console()
     title = result.name or result.template
     console.print(
-        f"{title} ({result.template}): "
+        f"{title} ({result.template or 'user-defined'}): "
         f"{'stable' if result.stable else 'NOT asymptotically stable'}, "
         f"{'proportional' if result.proportional_damping else 'non-proportional'} damping"
     )
@@ -276,8 +334,7 @@ def simulate_command(
     from ..analysis._frequency import harmonic_steady_state
     from ..analysis._simulate import default_time_step, mode_initial_state, simulate, time_grid
     from ..analysis._spectra import psd, psd_peaks
-    from ..models._files import load_vehicle
-    from ..models._templates import build_model
+    from ..models._files import load_model
     from ..roads._profiles import Sine
     from ..roads._spec import parse_road
     from ..roads._wheel_inputs import input_lags, wheel_inputs
@@ -288,7 +345,7 @@ def simulate_command(
         raise ParameterError("out", "missing; give --out result.csv or result.parquet")
     if not out.lower().endswith((".csv", ".parquet")):
         raise ParameterError("out", f"{out!r}: expected a .csv or .parquet file")
-    model = build_model(load_vehicle(vehicle))
+    model = load_model(vehicle)
     T = _quantity(duration, "time", "duration")
     step = _quantity(dt, "time", "dt") if dt is not None else default_time_step(model)
     t = time_grid(T, step)
@@ -386,10 +443,9 @@ def frf_command(
     """Frequency response from a road input (one tyre, or the road with the wheelbase delay)."""
     from .._errors import ParameterError
     from ..analysis._frequency import frequency_response, road_frequency_response
-    from ..models._files import load_vehicle
-    from ..models._templates import build_model
+    from ..models._files import load_model
 
-    model = build_model(load_vehicle(vehicle))
+    model = load_model(vehicle)
     model.channel(output)
     low = _quantity(fmin, "frequency", "fmin")
     high = _quantity(fmax, "frequency", "fmax")
@@ -466,8 +522,7 @@ def ride_command(
     """Ride comfort (ISO 2631-1), suspension travel and road holding on an ISO 8608 road."""
     from .._errors import ParameterError
     from ..analysis._ride import ride_metrics
-    from ..models._files import load_vehicle
-    from ..models._templates import build_model
+    from ..models._files import load_model
     from ..roads._random import IsoRoad
     from ..roads._spec import parse_road
 
@@ -481,7 +536,7 @@ def ride_command(
     if not speed:
         raise ParameterError("speed", "missing; give --speed, e.g. 80km/h")
     V = _quantity(speed, "speed", "speed")
-    model = build_model(load_vehicle(vehicle))
+    model = load_model(vehicle)
     if lift_off and time_domain is None:
         raise ParameterError("lift_off", "needs --time-domain DURATION (a nonlinear simulation)")
     if time_domain is not None:

@@ -16,11 +16,21 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, create_model
 
-from .._errors import ParameterError, VehicleFileError, did_you_mean
+from .._errors import ModelError, ParameterError, VehicleFileError, did_you_mean
 from .._units import KINDS, SI_SYMBOL, to_si
+from ._linear import LinearModel
+from ._structure import Structure
 from ._vehicle import TEMPLATES, Body, Coil, Corner, Vehicle, check_template
 
-__all__ = ["DEFAULT_PRESET", "list_presets", "load_vehicle", "parse_vehicle", "read_vehicle_file"]
+__all__ = [
+    "DEFAULT_PRESET",
+    "list_presets",
+    "load_model",
+    "load_structure",
+    "load_vehicle",
+    "parse_vehicle",
+    "read_vehicle_file",
+]
 
 #: The vehicle used when none is named.
 DEFAULT_PRESET = "palli2022-innova"
@@ -268,6 +278,24 @@ def parse_vehicle(data: dict[str, Any]) -> Vehicle:
         raise VehicleFileError(str(exc)) from None
 
 
+def _read_toml(path: Path) -> dict[str, Any]:
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError:
+        raise VehicleFileError(f"{path}: not a UTF-8 text file") from None
+    except OSError as exc:
+        raise VehicleFileError(f"{path}: cannot read the file ({exc.strerror})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise VehicleFileError(f"{path}: malformed TOML: {exc}") from None
+
+
+def _is_model_file(data: dict[str, Any]) -> bool:
+    """Tell a user-defined model (``[bodies]``) from a vehicle file (``model = ...``)."""
+    return "bodies" in data and "model" not in data
+
+
 def read_vehicle_file(path: str | Path) -> Vehicle:
     """Read and validate a TOML vehicle file.
 
@@ -288,20 +316,99 @@ def read_vehicle_file(path: str | Path) -> Vehicle:
         the message starts with the file name.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError:
-        raise VehicleFileError(f"{path}: not a UTF-8 text file") from None
-    except OSError as exc:
-        raise VehicleFileError(f"{path}: cannot read the file ({exc.strerror})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise VehicleFileError(f"{path}: malformed TOML: {exc}") from None
+    data = _read_toml(path)
+    if _is_model_file(data):
+        raise VehicleFileError(
+            f"{path}: a user-defined model ([bodies]), not a vehicle of a template; "
+            "this needs a vehicle file or a preset"
+        )
     try:
         return parse_vehicle(data)
     except VehicleFileError as exc:
         raise VehicleFileError(f"{path}: {exc}") from None
+
+
+def load_structure(name_or_path: str | Path | None = None) -> Structure:
+    """Load the parts of a model: a preset, a vehicle file or a user-defined model file.
+
+    Parameters
+    ----------
+    name_or_path
+        A preset name, a vehicle file or a model file (with ``[bodies]``, see
+        ``docs/models.md``); the default preset if None.
+
+    Returns
+    -------
+    Structure
+        Bodies, points, road inputs and connections with their parameters.
+
+    Raises
+    ------
+    VehicleFileError
+        For an unknown preset or a bad file, in one line.
+
+    Examples
+    --------
+    >>> [b.name for b in load_structure("ctms-bus").bodies]
+    ['body', 'wheel']
+    """
+    from ._model_files import parse_structure
+    from ._templates import template_structure
+
+    path = _model_path(name_or_path)
+    if path is None:
+        return template_structure(load_vehicle(name_or_path))
+    data = _read_toml(path)
+    if not _is_model_file(data):
+        return template_structure(read_vehicle_file(path))
+    try:
+        return parse_structure(data)
+    except VehicleFileError as exc:
+        raise VehicleFileError(f"{path}: {exc}") from None
+
+
+def load_model(name_or_path: str | Path | None = None) -> LinearModel:
+    """Load a preset, a vehicle file or a user-defined model file as its linear model.
+
+    Parameters
+    ----------
+    name_or_path
+        As for :func:`load_structure`.
+
+    Returns
+    -------
+    LinearModel
+        ``M q'' + C q' + K q = Kr r + Cr r'`` with its channels.
+
+    Raises
+    ------
+    VehicleFileError
+        For a bad file or model (a rigid-body mode among them), in one line.
+
+    Examples
+    --------
+    >>> load_model("ctms-bus").coordinates
+    ('body.bounce', 'wheel.hop')
+    """
+    from ._structure import lower
+
+    structure = load_structure(name_or_path)
+    try:
+        return lower(structure)
+    except ModelError as exc:
+        where = "" if _model_path(name_or_path) is None else f"{name_or_path}: "
+        raise VehicleFileError(f"{where}{exc}") from None
+
+
+def _model_path(name_or_path: str | Path | None) -> Path | None:
+    """Return the file to read, or None for a preset (or the default)."""
+    if name_or_path is None or str(name_or_path) in _preset_files():
+        return None
+    text = str(name_or_path)
+    path = Path(text)
+    if path.exists() or path.suffix == ".toml" or "/" in text:
+        return path
+    return None
 
 
 def _preset_files() -> dict[str, Any]:

@@ -27,7 +27,9 @@ connections' deflections over the distance between their upper points.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -389,53 +391,49 @@ class Structure:
 
     def skeleton(self) -> Structure:
         """Return the structure with every value 1: its shape, the key for caching derivations."""
+        return replace(self._mapped(lambda q: replace(q, value=1.0)), name="")
 
-        def strip(q: Quantity | None) -> Quantity | None:
-            return None if q is None else Quantity(q.name, 1.0, q.symbol, q.unit, q.factor)
+    def with_parameters(self, values: dict[str, float]) -> Structure:
+        """Return a new structure with some parameters changed (by name, SI).
 
-        def strip_point(p: Point) -> Point:
-            return Point(p.name, strip(p.x), strip(p.y))
+        Raises
+        ------
+        ModelError
+            For an unknown parameter name (the closest are suggested) or a value
+            the model cannot take (a mass that is not positive, ...).
+        """
+        known = self.parameters()
+        for name in values:
+            if name not in known:
+                raise ModelError(
+                    f"unknown parameter {name!r}{did_you_mean(name, list(known), n=3, cutoff=0.5)}"
+                )
+        return self._mapped(
+            lambda q: replace(q, value=float(values[q.name])) if q.name in values else q
+        )
+
+    def _mapped(self, change: Callable[[Quantity], Quantity]) -> Structure:
+        def f(q: Any) -> Any:
+            return None if q is None else change(q)
 
         bodies = tuple(
-            RigidBody(
-                b.name,
-                b.coordinates,
-                strip(b.mass),
-                strip(b.pitch_inertia),
-                strip(b.roll_inertia),
-                tuple(strip_point(p) for p in b.points),
+            replace(
+                b,
+                mass=f(b.mass),
+                pitch_inertia=f(b.pitch_inertia),
+                roll_inertia=f(b.roll_inertia),
+                points=tuple(replace(p, x=f(p.x), y=f(p.y)) for p in b.points),
             )
             for b in self.bodies
         )
-        inputs = tuple(RoadInput(r.name, strip(r.x), strip(r.y)) for r in self.inputs)
-        connections: list[Connection | AntiRollBar] = []
-        for c in self.connections:
-            if isinstance(c, Connection):
-                connections.append(
-                    Connection(
-                        c.name,
-                        c.kind,
-                        c.upper,
-                        c.lower,
-                        strip(c.stiffness),
-                        strip(c.damping),
-                        c.channels,
-                        c.ground_force,
-                    )
-                )
-            else:
-                stiffness = strip(c.stiffness)
-                assert stiffness is not None
-                connections.append(AntiRollBar(c.name, c.left, c.right, stiffness, c.channels))
-        return Structure(
-            self.name,
-            self.template,
-            bodies,
-            inputs,
-            tuple(connections),
-            dict(self.coordinate_symbols),
-            dict(self.input_symbols),
+        inputs = tuple(replace(r, x=f(r.x), y=f(r.y)) for r in self.inputs)
+        connections = tuple(
+            replace(c, stiffness=f(c.stiffness), damping=f(c.damping))
+            if isinstance(c, Connection)
+            else replace(c, stiffness=f(c.stiffness))
+            for c in self.connections
         )
+        return replace(self, bodies=bodies, inputs=inputs, connections=connections)
 
 
 def point_map(structure: Structure, reference: str) -> np.ndarray:
