@@ -64,15 +64,27 @@ from .analysis._simulate import (
     time_grid,
 )
 from .analysis._spectra import Spectrum, psd, psd_peaks
+from .design._identify import Identification, identify
 from .models._files import (
     DEFAULT_PRESET,
     list_presets,
+    load_model,
+    load_structure,
     load_vehicle,
     parse_vehicle,
     read_vehicle_file,
 )
 from .models._linear import Channel, Element, Inertia, LinearModel, StateSpace, assemble
-from .models._templates import body_point_channels, build_model
+from .models._structure import (
+    AntiRollBar,
+    Connection,
+    Point,
+    Quantity,
+    RigidBody,
+    RoadPoint,
+    Structure,
+)
+from .models._templates import body_point_channels, build_model, template_structure
 from .models._vehicle import TEMPLATES, Body, Coil, Corner, TemplateSpec, Vehicle, coil_spring_rate
 from .roads._profiles import Bump, Pothole, Profile, Ramp, RoadProfile, Sine, Step, read_profile_csv
 from .roads._random import IsoRoad, isotropic_coherence
@@ -85,6 +97,7 @@ __all__ = [
     "DEFAULT_PRESET",
     "GRAVITY",
     "TEMPLATES",
+    "AntiRollBar",
     "AsymmetricDamper",
     "BatchResult",
     "Body",
@@ -92,12 +105,14 @@ __all__ = [
     "BumpStop",
     "Channel",
     "Coil",
+    "Connection",
     "Corner",
     "DampedMode",
     "DiscreteSystem",
     "DisplacementInputSystem",
     "Element",
     "FrequencyResponse",
+    "Identification",
     "Inertia",
     "IsoRoad",
     "LinearModel",
@@ -106,14 +121,18 @@ __all__ = [
     "OverdampedMode",
     "ParameterError",
     "PiecewiseDamper",
+    "Point",
     "Pothole",
     "Profile",
     "ProgressiveSpring",
+    "Quantity",
     "Ramp",
     "RideMetrics",
     "RidelabError",
+    "RigidBody",
     "RoadFunction",
     "RoadInput",
+    "RoadPoint",
     "RoadProfile",
     "RoadResponse",
     "SimulationResult",
@@ -121,6 +140,7 @@ __all__ = [
     "Spectrum",
     "StateSpace",
     "Step",
+    "Structure",
     "TemplateSpec",
     "TireLiftOff",
     "TrackPair",
@@ -140,9 +160,12 @@ __all__ = [
     "frequency_response",
     "frequency_response_batch",
     "harmonic_steady_state",
+    "identify",
     "input_lags",
     "isotropic_coherence",
     "list_presets",
+    "load_model",
+    "load_structure",
     "load_vehicle",
     "modal_analysis",
     "mode_initial_state",
@@ -161,6 +184,7 @@ __all__ = [
     "simulate_batch",
     "simulate_nonlinear",
     "static_forces",
+    "template_structure",
     "time_grid",
     "transfer_functions",
     "wheel_inputs",

@@ -17,6 +17,7 @@ from rich.table import Table
 
 from .._errors import RidelabError
 from .._units import SI_SYMBOL
+from ._identify import identify_command
 
 app = typer.Typer(
     name="ridelab",
@@ -657,6 +658,9 @@ def comfort_command(
         f"({iso.comfort_reaction(result['weighted_rms'])}), VDV = {result['vdv']:.4g} m/s^1.75, "
         f"MTVV = {result['mtvv']:.4g} m/s², crest factor {result['crest_factor']:.3g}"
     )
+
+
+app.command("identify")(identify_command)
 
 
 def main(argv: list[str] | None = None) -> Any:

@@ -22,7 +22,7 @@ from ._structure import (
     Point,
     Quantity,
     RigidBody,
-    RoadInput,
+    RoadPoint,
     Structure,
 )
 
@@ -187,7 +187,7 @@ def parse_structure(data: dict[str, Any]) -> Structure:
                 )
             )
         inputs = tuple(
-            RoadInput(
+            RoadPoint(
                 f"{name}.road",
                 quantity(f"roads.{name}.x", r.x or None, f"x_r_{name}", "m"),
                 quantity(f"roads.{name}.y", r.y or None, f"y_r_{name}", "m"),

@@ -52,7 +52,7 @@ __all__ = [
     "Point",
     "Quantity",
     "RigidBody",
-    "RoadInput",
+    "RoadPoint",
     "Structure",
     "lower",
 ]
@@ -183,7 +183,7 @@ class RigidBody:
 
 
 @dataclass(frozen=True)
-class RoadInput:
+class RoadPoint:
     """A road input ``<name>`` [m], acting at ``(x, y)`` [m] from the vehicle's centre of mass."""
 
     name: str
@@ -273,7 +273,7 @@ class Structure:
     name: str
     template: str
     bodies: tuple[RigidBody, ...]
-    inputs: tuple[RoadInput, ...] = ()
+    inputs: tuple[RoadPoint, ...] = ()
     connections: tuple[Connection | AntiRollBar, ...] = ()
     coordinate_symbols: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
     input_symbols: dict[str, str] = field(default_factory=dict, compare=False, hash=False)

@@ -33,7 +33,7 @@ from ._structure import (
     Point,
     Quantity,
     RigidBody,
-    RoadInput,
+    RoadPoint,
     Structure,
     lower,
 )
@@ -102,7 +102,7 @@ def _pitch_plane(vehicle: Vehicle, *, wheels: bool) -> Structure:
         s = axle[0]
         x = q(f"{axle}.distance_to_cg", symbol, sign)
         points.append(Point(axle, x))
-        inputs.append(RoadInput(f"{axle}.road", x))
+        inputs.append(RoadPoint(f"{axle}.road", x))
         input_symbols[f"{axle}.road"] = f"r_{s}"
         if wheels:
             bodies.append(RigidBody(axle, ("hop",), mass=q(f"{axle}.unsprung_mass", f"m_u{s}")))
@@ -164,7 +164,7 @@ def quarter_car(vehicle: Vehicle) -> Structure:
             RigidBody("body", ("bounce",), mass=q("body.mass", "m_s")),
             RigidBody("wheel", ("hop",), mass=q("wheel.unsprung_mass", "m_u")),
         ),
-        (RoadInput("wheel.road"),),
+        (RoadPoint("wheel.road"),),
         tuple(
             _axle(
                 vehicle,
@@ -259,7 +259,7 @@ def full_car(vehicle: Vehicle) -> Structure:
             y = q(f"{axle}.track_width", f"t_{s}", sign_y / 2.0)
             points.append(Point(name, x, y))
             bodies.append(RigidBody(name, ("hop",), mass=q(f"{axle}.unsprung_mass", f"m_u{s}")))
-            inputs.append(RoadInput(f"{name}.road", x, y))
+            inputs.append(RoadPoint(f"{name}.road", x, y))
             coordinate_symbols[f"{name}.hop"] = f"z_u{tag}"
             input_symbols[f"{name}.road"] = f"r_{tag}"
             connections += _axle(
@@ -306,13 +306,16 @@ _BUILDERS: dict[str, Callable[[Vehicle], Structure]] = {
 }
 
 
-def build_model(vehicle: Vehicle) -> LinearModel:
-    """Lower a vehicle to its :class:`LinearModel` (``M q'' + C q' + K q = Kr r + Cr r'``).
+def build_model(vehicle: Vehicle | Structure) -> LinearModel:
+    """Lower a vehicle or a user-defined model to its :class:`LinearModel`.
+
+    The linear form is ``M q'' + C q' + K q = Kr r + Cr r'``.
 
     Parameters
     ----------
     vehicle
-        Any :class:`Vehicle`.
+        Any :class:`Vehicle`, or a :class:`~ridelab.Structure` (a user-defined
+        model, e.g. from :func:`ridelab.load_structure`).
 
     Returns
     -------
@@ -320,7 +323,13 @@ def build_model(vehicle: Vehicle) -> LinearModel:
         With the template's coordinates, road inputs and channels: for each
         coordinate its displacement, ``_velocity`` and ``_acceleration``; for
         each corner ``.road``, ``.suspension_deflection``, ``.suspension_force``,
-        ``.tire_force`` and (with a wheel) ``.tire_deflection``.
+        ``.tire_force`` and (with a wheel) ``.tire_deflection``. A structure's
+        channels are those of :func:`ridelab.models._structure.lower`.
+
+    Raises
+    ------
+    ModelError
+        If the model has a rigid-body mode (a coordinate nothing restores).
 
     Examples
     --------
@@ -329,6 +338,8 @@ def build_model(vehicle: Vehicle) -> LinearModel:
     >>> model.coordinates
     ('body.bounce', 'body.pitch')
     """
+    if isinstance(vehicle, Structure):
+        return lower(vehicle)
     return lower(template_structure(vehicle))
 
 

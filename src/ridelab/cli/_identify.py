@@ -1,0 +1,186 @@
+"""``ridelab identify``: vehicle parameters from measured modal data.
+
+A thin layer over :func:`ridelab.design._identify.identify`: it reads the vehicle,
+the ``--unknown`` specs (bounds with units) and the data file, and prints the
+estimates with their standard errors, the fit quality and the residuals. A fit
+that leaves the data unexplained prints "no fit" and exits with code 1; input
+errors are :class:`~ridelab.RidelabError` (one line, exit code 2, from ``main``).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from .._errors import ParameterError, did_you_mean
+
+__all__ = ["identify_command", "parse_unknown"]
+
+
+def parse_unknown(
+    text: str, parameters: list[str] | None = None
+) -> tuple[str, tuple[float, ...] | None]:
+    """Read ``NAME``, ``NAME:LOW:HIGH`` or ``NAME:LOW:HIGH:INITIAL``.
+
+    Values are plain numbers (SI) or quantities with units, e.g.
+    ``"body.mass:1 t:4 t"`` or ``"front.spring_rate:10kN/m:40kN/m"``.
+
+    Parameters
+    ----------
+    text
+        The spec.
+    parameters
+        The vehicle's parameter names, to check ``NAME`` against (closest suggested).
+
+    Returns
+    -------
+    tuple
+        The name and its bounds in SI (None without bounds: the default range).
+
+    Raises
+    ------
+    ParameterError
+        For a malformed spec, a name that is not a vehicle parameter field or a value
+        of the wrong unit.
+
+    Examples
+    --------
+    >>> parse_unknown("front.spring_rate:10 kN/m:40 kN/m")
+    ('front.spring_rate', (10000.0, 40000.0))
+    """
+    from .._units import to_si
+    from ..models._files import KEY_KINDS
+
+    parts = [part.strip() for part in text.split(":")]
+    name = parts[0]
+    if len(parts) not in (1, 3, 4) or not name:
+        raise ParameterError(
+            "unknown", f"{text!r}: expected NAME, NAME:LOW:HIGH or NAME:LOW:HIGH:INITIAL"
+        )
+    if len(parts) == 1:
+        return name, None
+    if parameters is not None and name not in parameters:
+        hint = did_you_mean(name, parameters, n=3, cutoff=0.5)
+        raise ParameterError("unknown", f"{name!r} is not a parameter of this vehicle{hint}")
+    field = name.split(".", 1)[-1]
+    if field not in KEY_KINDS:
+        raise ParameterError("unknown", f"{name!r} is not a vehicle parameter")
+    kind = KEY_KINDS[field]
+    what = ("lower bound", "upper bound", "initial value")
+    values = tuple(
+        to_si(part, kind, f"{name} {label}") for part, label in zip(parts[1:], what, strict=False)
+    )
+    return name, values
+
+
+def _g(value: float | None, digits: int = 5) -> str:
+    return "—" if value is None else f"{value:.{digits}g}"
+
+
+def identify_command(
+    vehicle: Annotated[
+        str | None,
+        typer.Argument(
+            help="A vehicle file (.toml) or a preset name; the default preset if omitted.",
+            show_default=False,
+        ),
+    ] = None,
+    unknown: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--unknown",
+            help="A parameter to identify, NAME[:LOW:HIGH[:INITIAL]], e.g. "
+            "'body.mass:1000kg:4000kg' (repeatable; no bounds: a factor 10 either side).",
+            show_default=False,
+        ),
+    ] = None,
+    data: Annotated[
+        str,
+        typer.Option("--data", help="Measured data, TOML or CSV (see docs/identify.md)."),
+    ] = "",
+    tolerance: Annotated[
+        float,
+        typer.Option("--tolerance", help="RMS relative residual above which it is 'no fit'."),
+    ] = 0.05,
+    as_json: Annotated[bool, typer.Option("--json", help="Print JSON on stdout.")] = False,
+) -> None:
+    """Identify vehicle parameters from measured eigenvalues, modes or FRF points."""
+    from .._units import SI_SYMBOL
+    from ..design._identify import identify, unit_of
+    from ..design._measured import read_modal_data
+    from ..models._files import load_vehicle
+
+    if not unknown:
+        raise ParameterError("unknown", "missing; give --unknown NAME[:LOW:HIGH], e.g. body.mass")
+    if not data:
+        raise ParameterError("data", "missing; give --data FILE (.toml or .csv)")
+    car = load_vehicle(vehicle)
+    parameters = list(car.parameters())
+    unknowns = dict(parse_unknown(text, parameters) for text in unknown)
+    if len(unknowns) < len(unknown):
+        raise ParameterError("unknown", "a parameter is named twice")
+    result = identify(car, unknowns, read_modal_data(data), tolerance=tolerance)
+    if as_json:
+        sys.stdout.write(json.dumps(result.to_dict(), indent=2) + "\n")
+        if not result.success:
+            raise typer.Exit(1)
+        return
+
+    console = Console(highlight=False, soft_wrap=True)
+    title = car.name or car.template
+    console.print(f"{title} ({car.template}): {result.message}")
+    table = Table(title="Estimates", title_justify="left")
+    for column in ("parameter", "estimate", "± std. error", "unit", "rel. error", "bounds"):
+        table.add_column(column, overflow="fold")
+    for name in result.names:
+        value, error = result.estimates[name], result.standard_errors[name]
+        unit = SI_SYMBOL.get(unit_of(name), unit_of(name))
+        low, high = result.bounds[name]
+        relative = f"{error / value:.2%}" if error == error and error != float("inf") else "—"
+        table.add_row(
+            name + (" (at bound)" if name in result.at_bounds else ""),
+            _g(value, 6),
+            _g(error, 3) if error == error else "—",
+            unit,
+            relative,
+            f"{_g(low)} to {_g(high)}",
+        )
+    console.print(table)
+    if len(result.names) > 1:
+        corr = Table(title="Correlation", title_justify="left")
+        corr.add_column("")
+        for name in result.names:
+            corr.add_column(name)
+        for name, row in zip(result.names, result.correlation, strict=True):
+            corr.add_row(name, *(f"{v:+.3f}" if v == v else "—" for v in row))
+        console.print(corr)
+    residuals = Table(title="Residuals", title_justify="left")
+    for column in ("datum", "quantity", "measured", "model", "unit", "relative"):
+        residuals.add_column(column, overflow="fold")
+    for r in result.residuals:
+        residuals.add_row(
+            r.datum + (f" ({r.label})" if r.label else ""),
+            r.quantity,
+            _g(r.measured, 6),
+            _g(r.model, 6),
+            r.unit,
+            f"{r.relative:+.3%}",
+        )
+    console.print(residuals)
+    chi = (
+        f", reduced chi-square {result.reduced_chi_square:.3g}"
+        if result.reduced_chi_square is not None
+        else ""
+    )
+    console.print(
+        f"RMS relative residual {result.rms_relative:.3%} (tolerance {result.tolerance:.3%}), "
+        f"residual norm {result.residual_norm:.4g}, {result.n_residuals} residuals, "
+        f"{len(result.names)} unknowns, {result.dof} degrees of freedom{chi}"
+    )
+    if not result.success:
+        raise typer.Exit(1)
