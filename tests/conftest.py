@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
+import re
+import textwrap
+from pathlib import Path
+
 from hypothesis import settings
 from hypothesis import strategies as st
 
@@ -74,3 +80,24 @@ def run_cli(capsys, *args):
         code = exc.code or 0
     out, err = capsys.readouterr()
     return code, out, err
+
+
+def markdown_blocks(path: Path, language: str) -> list[str]:
+    """Return the fenced code blocks of one language in a Markdown file."""
+    found = re.findall(rf"```{language}\n(.*?)```", path.read_text(encoding="utf-8"), flags=re.S)
+    return [textwrap.dedent(block) for block in found]
+
+
+def check_python_blocks(path: Path, minimum: int = 1) -> None:
+    """Run a Markdown file's Python blocks in one namespace; each must print its ``# `` lines."""
+    blocks = markdown_blocks(path, "python")
+    assert len(blocks) >= minimum
+    namespace: dict = {}
+    for block in blocks:
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            exec(compile(block, str(path), "exec"), namespace)
+        promised = [line.split("# ", 1)[1] for line in block.splitlines() if line.startswith("# ")]
+        printed = out.getvalue().splitlines()
+        for line in promised:
+            assert line in printed, (line, printed)

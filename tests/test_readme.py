@@ -2,18 +2,12 @@
 
 from __future__ import annotations
 
-import contextlib
-import io
 import re
-import textwrap
 from pathlib import Path
 
+from tests.conftest import check_python_blocks
+
 README = Path(__file__).resolve().parents[1] / "README.md"
-
-
-def python_blocks() -> list[str]:
-    blocks = re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), flags=re.S)
-    return [textwrap.dedent(block) for block in blocks]
 
 
 def test_readme_opens_with_the_two_commands():
@@ -22,17 +16,7 @@ def test_readme_opens_with_the_two_commands():
 
 
 def test_readme_python_examples_run_and_print_what_they_say():
-    blocks = python_blocks()
-    assert len(blocks) >= 2
-    namespace: dict = {}
-    for block in blocks:
-        out = io.StringIO()
-        with contextlib.redirect_stdout(out):
-            exec(compile(block, "README.md", "exec"), namespace)
-        promised = [line.split("# ", 1)[1] for line in block.splitlines() if line.startswith("# ")]
-        printed = out.getvalue().splitlines()
-        for line in promised:
-            assert line in printed
+    check_python_blocks(README, minimum=2)
 
 
 def test_readme_json_example_matches_the_tool(capsys):

@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import contextlib
-import io
-import re
 import shlex
-import textwrap
 import tomllib
 from pathlib import Path
+
+from tests.conftest import check_python_blocks, markdown_blocks
 
 from ridelab.design._measured import parse_modal_data
 
@@ -16,24 +14,11 @@ DOC = Path(__file__).resolve().parents[2] / "docs" / "identify.md"
 
 
 def blocks(language: str) -> list[str]:
-    text = DOC.read_text(encoding="utf-8")
-    found = re.findall(rf"```{language}\n(.*?)```", text, flags=re.S)
-    return [textwrap.dedent(block) for block in found]
+    return markdown_blocks(DOC, language)
 
 
 def test_python_examples_run_and_print_what_they_say():
-    namespace: dict = {}
-    python = blocks("python")
-    assert len(python) >= 3
-    for block in python:
-        out = io.StringIO()
-        with contextlib.redirect_stdout(out):
-            exec(compile(block, str(DOC), "exec"), namespace)
-        promised = [line.split("# ", 1)[1] for line in block.splitlines() if line.startswith("# ")]
-        assert promised
-        printed = out.getvalue().splitlines()
-        for line in promised:
-            assert line in printed
+    check_python_blocks(DOC, minimum=3)
 
 
 def test_toml_examples_are_valid_data_files():
