@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,11 @@ from ridelab.models._files import load_model, load_structure
 from ridelab.models._structure import lower
 from ridelab.symbolic import TIME, derive, lagrange_equations
 
-EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.toml"))
+EXAMPLES = [  # the user-defined models among the examples (others are sweep specs, ...)
+    path
+    for path in sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.toml"))
+    if "bodies" in tomllib.loads(path.read_text(encoding="utf-8"))
+]
 t = TIME
 
 
@@ -146,17 +151,30 @@ def test_symbolic_matrices_equal_the_numeric_assembly_on_the_examples(path, scal
     _assert_same_matrices(derive(variant).numeric(), lower(variant))
 
 
-@pytest.mark.filterwarnings("ignore::hypothesis.errors.NonInteractiveExampleWarning")
 @pytest.mark.parametrize("template", TEMPLATE_NAMES)
-def test_roots_of_the_characteristic_polynomial_are_the_eigenvalues(template):
-    # two independent computations: the polynomial's roots (numpy.roots of the determinant
-    # interpolated on a circle) and the eigenvalues of the state matrix (LAPACK)
-    vehicle = vehicles(template).example()
-    roots = derive(vehicle).roots()
+@settings(max_examples=10)
+@given(data=st.data())
+def test_characteristic_polynomial_and_roots_match_the_eigenvalues(template, data):
+    # two independent computations: the determinant interpolated on a circle (its
+    # coefficients, and numpy.roots of them refined by Newton on the determinant) and the
+    # eigenvalues of the state matrix (LAPACK)
+    vehicle = data.draw(vehicles(template))
+    d = derive(vehicle)
     eigenvalues = modal_analysis(build_model(vehicle)).eigenvalues
+    coefficients = np.array(
+        [float(c) for c in d.characteristic_polynomial(symbolic=False).all_coeffs()]
+    )
+    expected = np.real(np.poly(eigenvalues)) * np.linalg.det(build_model(vehicle).M)
+    # a stable polynomial has positive coefficients: no cancellation, each to its own scale
+    np.testing.assert_allclose(coefficients, expected, rtol=1e-9)
+    roots = d.roots()
     assert roots.shape == eigenvalues.shape
     for value in eigenvalues:
-        assert np.min(np.abs(roots - value)) <= 1e-6 * abs(value)
+        # a cluster of k roots (identical wheels) is ill-conditioned in any polynomial, to
+        # about eps^(1/k), but the cluster's mean is not: compare the means
+        cluster = eigenvalues[np.abs(eigenvalues - value) <= 1e-3 * abs(value)]
+        nearest = roots[np.argsort(np.abs(roots - value))[: cluster.size]]
+        assert abs(nearest.mean() - cluster.mean()) <= 1e-8 * abs(value)
 
 
 def test_symbolic_polynomial_has_degree_2n_and_leading_det_m():

@@ -19,6 +19,7 @@ from .._units import to_si
 from ._structure import (
     AntiRollBar,
     Connection,
+    Output,
     Point,
     Quantity,
     RigidBody,
@@ -69,6 +70,12 @@ class _BarFile(_Strict):
     stiffness: _si("rotational_stiffness")
 
 
+class _OutputFile(_Strict):
+    name: str
+    upper: str
+    lower: str = ""
+
+
 class _ModelFile(_Strict):
     name: str = ""
     description: str = ""
@@ -77,6 +84,7 @@ class _ModelFile(_Strict):
     roads: dict[str, _PointFile] = {}
     connections: list[_ConnectionFile] = Field(min_length=1)
     anti_roll_bars: list[_BarFile] = []
+    outputs: list[_OutputFile] = []
 
 
 def _identifier(text: str) -> str:
@@ -213,6 +221,7 @@ def parse_structure(data: dict[str, Any]) -> Structure:
             stiffness = quantity(f"{bar.name}.stiffness", bar.stiffness, f"k_{bar.name}", "N*m/rad")
             assert stiffness is not None
             connections.append(AntiRollBar(bar.name, bar.left, bar.right, stiffness))
-        return Structure(parsed.name, "", tuple(bodies), inputs, tuple(connections))
+        outputs = tuple(Output(o.name, o.upper, o.lower) for o in parsed.outputs)
+        return Structure(parsed.name, "", tuple(bodies), inputs, tuple(connections), outputs)
     except ModelError as exc:
         raise VehicleFileError(str(exc)) from None

@@ -49,6 +49,7 @@ __all__ = [
     "VERTICAL",
     "AntiRollBar",
     "Connection",
+    "Output",
     "Point",
     "Quantity",
     "RigidBody",
@@ -253,6 +254,20 @@ class AntiRollBar:
 
 
 @dataclass(frozen=True)
+class Output:
+    """A relative-motion output: ``z_lower - z_upper`` of two body points, or ``z_upper`` alone.
+
+    Adds the channels ``<name>.displacement`` [m], ``<name>.velocity`` [m/s] and
+    ``<name>.acceleration`` [m/s²] (up positive; with a ``lower`` point, positive when
+    the two points close, like a deflection in compression).
+    """
+
+    name: str
+    upper: str
+    lower: str = ""
+
+
+@dataclass(frozen=True)
 class Structure:
     """A lumped model by its parts (see the module docstring for the conventions).
 
@@ -275,6 +290,7 @@ class Structure:
     bodies: tuple[RigidBody, ...]
     inputs: tuple[RoadPoint, ...] = ()
     connections: tuple[Connection | AntiRollBar, ...] = ()
+    outputs: tuple[Output, ...] = ()
     coordinate_symbols: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
     input_symbols: dict[str, str] = field(default_factory=dict, compare=False, hash=False)
 
@@ -307,6 +323,10 @@ class Structure:
                         )
                 if self.track(c) == 0.0:
                     raise ModelError(f"anti-roll bar {c.name!r}: its ends are not apart in y")
+        for o in self.outputs:
+            self.point(o.upper, f"output {o.name!r}: upper")
+            if o.lower:
+                self.point(o.lower, f"output {o.name!r}: lower")
         used = {c.lower for c in self.connections if isinstance(c, Connection)}
         for r in inputs:
             if r not in used:
@@ -514,23 +534,29 @@ def _coordinate_channels(structure: Structure) -> list[Channel]:
 
 
 def _point_channels(structure: Structure) -> list[Channel]:
-    """Displacement, velocity and acceleration of every named body point."""
+    """Displacement, velocity and acceleration of every named body point and output."""
     n, m = len(structure.coordinates), len(structure.inputs)
-    channels = []
+    rows = []
     for body in structure.bodies:
         for point in body.points:
             label = f"{body.name}.{point.name}"
-            row = point_map(structure, label)
-            where = f"point {label}, up positive"
-            channels += [
-                make_channel(
-                    f"{label}.displacement", "m", n, m, displacement=row, description=where
-                ),
-                make_channel(f"{label}.velocity", "m/s", n, m, velocity=row, description=where),
-                make_channel(
-                    f"{label}.acceleration", "m/s^2", n, m, acceleration=row, description=where
-                ),
-            ]
+            rows.append((label, point_map(structure, label), f"point {label}, up positive"))
+    for o in structure.outputs:
+        row = point_map(structure, o.upper)
+        where = f"{o.upper}, up positive"
+        if o.lower:
+            row = point_map(structure, o.lower) - row
+            where = f"{o.lower} relative to {o.upper}, closing positive"
+        rows.append((o.name, row, where))
+    channels = []
+    for label, row, where in rows:
+        channels += [
+            make_channel(f"{label}.displacement", "m", n, m, displacement=row, description=where),
+            make_channel(f"{label}.velocity", "m/s", n, m, velocity=row, description=where),
+            make_channel(
+                f"{label}.acceleration", "m/s^2", n, m, acceleration=row, description=where
+            ),
+        ]
     return channels
 
 

@@ -155,9 +155,9 @@ class Derivation:
         ndarray
             ``(2 n,)`` complex, sorted by magnitude then imaginary part.
         """
-        poly = self.characteristic_polynomial(symbolic=False)
-        coefficients = np.array([float(c) for c in poly.all_coeffs()])
-        roots = np.roots(coefficients)
+        numeric = self.numeric()
+        roots = np.roots(_numeric_polynomial(numeric))
+        roots = _polished(roots, numeric)
         return roots[np.lexsort((roots.imag, np.abs(roots)))]
 
     def transfer_functions(self) -> sp.ImmutableMatrix:
@@ -245,6 +245,36 @@ def _numeric_polynomial(matrices: dict[str, np.ndarray]) -> np.ndarray:
     samples = np.array([np.linalg.det(M * si**2 + C * si + K) for si in s])
     coefficients = np.fft.fft(samples) / count / radius ** np.arange(count)
     return coefficients.real[: 2 * n + 1][::-1]
+
+
+def _polished(roots: np.ndarray, matrices: dict[str, np.ndarray]) -> np.ndarray:
+    """Refine roots of ``det P(s)``, ``P = M s^2 + C s + K``, by Newton's method on ``det P``.
+
+    Jacobi's formula gives ``(det P)' / det P = tr(P^-1 P')``, so a step is
+    ``s -= 1 / tr(P(s)^-1 (2 M s + C))``: it works on the determinant itself, not
+    on the rounded coefficients, and recovers the digits ``numpy.roots`` loses
+    on clustered roots (the left and right wheels of a symmetric car).
+    """
+    M, C, K = matrices["M"], matrices["C"], matrices["K"]
+    refined = roots.astype(complex)
+    for i, s in enumerate(refined):
+        for _ in range(8):
+            P = M * s**2 + C * s + K
+            try:
+                trace = np.trace(np.linalg.solve(P, 2.0 * M * s + C))
+            except np.linalg.LinAlgError:  # s is a root to working precision
+                break
+            if trace == 0:
+                break
+            step = 1.0 / trace
+            s = s - step
+            if abs(step) <= 1e-15 * abs(s):
+                break
+        others = np.delete(roots, i)
+        spacing = np.min(np.abs(others - roots[i])) if others.size else np.inf
+        # a step towards a neighbour's root is a cluster Newton cannot separate
+        refined[i] = s if abs(s - roots[i]) < spacing / 2 else roots[i]
+    return refined
 
 
 def _symbol(quantity: Quantity | None) -> sp.Expr:
