@@ -10,12 +10,12 @@ format is documented in ``docs/models.md``; every error is one
 from __future__ import annotations
 
 import re
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, Field, ValidationError
 
 from .._errors import ModelError, ParameterError, VehicleFileError, did_you_mean
-from .._units import to_si
+from ._files import _quantity, _Strict
 from ._structure import (
     AntiRollBar,
     Connection,
@@ -30,28 +30,17 @@ from ._structure import (
 __all__ = ["parse_structure"]
 
 
-def _si(kind: str) -> Any:
-    def parse(value: Any) -> float:
-        return to_si(value, kind, "")
-
-    return Annotated[float, BeforeValidator(parse)]
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
 class _PointFile(_Strict):
-    x: _si("length") = 0.0
-    y: _si("length") = 0.0
+    x: _quantity("length") = 0.0
+    y: _quantity("length") = 0.0
 
 
 class _BodyFile(_Strict):
     coordinates: list[str] = Field(min_length=1)
-    mass: _si("mass") | None = None
-    pitch_inertia: _si("inertia") | None = None
-    roll_inertia: _si("inertia") | None = None
-    points: dict[str, _PointFile] = {}
+    mass: _quantity("mass") | None = None
+    pitch_inertia: _quantity("inertia") | None = None
+    roll_inertia: _quantity("inertia") | None = None
+    points: dict[str, _PointFile] = Field(default_factory=dict)
 
 
 class _ConnectionFile(_Strict):
@@ -59,15 +48,15 @@ class _ConnectionFile(_Strict):
     kind: Literal["suspension", "tire", "spring"] = "spring"
     upper: str
     lower: str
-    stiffness: _si("stiffness") | None = None
-    damping: _si("damping") | None = None
+    stiffness: _quantity("stiffness") | None = None
+    damping: _quantity("damping") | None = None
 
 
 class _BarFile(_Strict):
     name: str
     left: str
     right: str
-    stiffness: _si("rotational_stiffness")
+    stiffness: _quantity("rotational_stiffness")
 
 
 class _OutputFile(_Strict):
@@ -81,10 +70,10 @@ class _ModelFile(_Strict):
     description: str = ""
     source: str = ""
     bodies: dict[str, _BodyFile] = Field(min_length=1)
-    roads: dict[str, _PointFile] = {}
+    roads: dict[str, _PointFile] = Field(default_factory=dict)
     connections: list[_ConnectionFile] = Field(min_length=1)
-    anti_roll_bars: list[_BarFile] = []
-    outputs: list[_OutputFile] = []
+    anti_roll_bars: list[_BarFile] = Field(default_factory=list)
+    outputs: list[_OutputFile] = Field(default_factory=list)
 
 
 def _identifier(text: str) -> str:

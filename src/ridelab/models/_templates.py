@@ -92,6 +92,37 @@ def _axle(
     return parts
 
 
+def _on_axles(
+    vehicle: Vehicle,
+    points: list[Point],
+    wheels: list[RigidBody],
+    inputs: list[RoadPoint],
+    connections: list[Connection | AntiRollBar],
+    coordinate_symbols: dict[str, str],
+    input_symbols: dict[str, str],
+) -> Structure:
+    """Return the structure of a body (bounce, pitch and, in the full car, roll) on its axles."""
+    q = functools.partial(_quantity, vehicle)
+    roll = vehicle.body.roll_inertia is not None
+    body = RigidBody(
+        "body",
+        ("bounce", "pitch", "roll") if roll else ("bounce", "pitch"),
+        mass=q("body.mass", "m"),
+        pitch_inertia=q("body.pitch_inertia", "J_y"),
+        roll_inertia=q("body.roll_inertia", "J_x") if roll else None,
+        points=tuple(points),
+    )
+    return Structure(
+        vehicle.name,
+        vehicle.template,
+        (body, *wheels),
+        tuple(inputs),
+        tuple(connections),
+        coordinate_symbols=coordinate_symbols,
+        input_symbols=input_symbols,
+    )
+
+
 def _pitch_plane(vehicle: Vehicle, *, wheels: bool) -> Structure:
     """Return the bounce-pitch (``wheels=False``) or half car: a body on two axles."""
     q = functools.partial(_quantity, vehicle)
@@ -115,21 +146,8 @@ def _pitch_plane(vehicle: Vehicle, *, wheels: bool) -> Structure:
             body_point=f"body.{axle}",
             wheel=axle if wheels else None,
         )
-    body = RigidBody(
-        "body",
-        ("bounce", "pitch"),
-        mass=q("body.mass", "m"),
-        pitch_inertia=q("body.pitch_inertia", "J_y"),
-        points=tuple(points),
-    )
-    return Structure(
-        vehicle.name,
-        vehicle.template,
-        (body, *bodies),
-        tuple(inputs),
-        tuple(connections),
-        coordinate_symbols=coordinate_symbols,
-        input_symbols=input_symbols,
+    return _on_axles(
+        vehicle, points, bodies, inputs, connections, coordinate_symbols, input_symbols
     )
 
 
@@ -279,22 +297,8 @@ def full_car(vehicle: Vehicle) -> Structure:
                     q(f"{axle}.anti_roll_rate", f"k_ar{s}"),
                 )
             )
-    body = RigidBody(
-        "body",
-        ("bounce", "pitch", "roll"),
-        mass=q("body.mass", "m"),
-        pitch_inertia=q("body.pitch_inertia", "J_y"),
-        roll_inertia=q("body.roll_inertia", "J_x"),
-        points=tuple(points),
-    )
-    return Structure(
-        vehicle.name,
-        vehicle.template,
-        (body, *bodies),
-        tuple(inputs),
-        tuple(connections),
-        coordinate_symbols=coordinate_symbols,
-        input_symbols=input_symbols,
+    return _on_axles(
+        vehicle, points, bodies, inputs, connections, coordinate_symbols, input_symbols
     )
 
 
