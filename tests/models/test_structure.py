@@ -8,13 +8,16 @@ from tests.conftest import vehicles
 
 from ridelab import (
     AntiRollBar,
+    Body,
     Connection,
+    Corner,
     ModelError,
     Point,
     Quantity,
     RigidBody,
     RoadPoint,
     Structure,
+    Vehicle,
     build_model,
     template_structure,
 )
@@ -68,8 +71,21 @@ def test_relative_output_is_the_difference_of_the_point_motions():
 
 def test_anti_roll_bar_twist_is_roll_minus_axle_roll():
     # the full car's bar: phi - (z_left - z_right) / t, from two connections' deflections
-    vehicle = vehicles("full-car").example()
+    axle = {
+        "distance_to_cg": 1.2,
+        "spring_rate": 3.0e4,
+        "damping": 2.0e3,
+        "unsprung_mass": 40.0,
+        "tire_rate": 2.0e5,
+    }
+    vehicle = Vehicle(
+        "full-car",
+        Body(mass=1500.0, pitch_inertia=2500.0, roll_inertia=600.0),
+        front=Corner(**axle, track_width=1.55, anti_roll_rate=2.0e4),
+        rear=Corner(**axle, track_width=1.5),
+    )
     model = build_model(vehicle)
+    assert [e.label for e in model.elements if e.kind == "anti_roll"] == ["front.anti_roll_bar"]
     bar = next(e for e in model.elements if e.kind == "anti_roll")
     t = vehicle.front.track_width if bar.label.startswith("front") else vehicle.rear.track_width
     axle = bar.label.split(".")[0]

@@ -395,10 +395,10 @@ def derive(model: Any) -> Derivation:
 
     >>> from ridelab import load_vehicle
     >>> d = derive(load_vehicle("palli2022-innova"))
-    >>> d.equations.K
-    Matrix([
-    [        k_f + k_r,     -a*k_f + b*k_r],
-    [-a*k_f + b*k_r, a**2*k_f + b**2*k_r]])
+    >>> d.equations.K[0, :]
+    Matrix([[k_f + k_r, -a*k_f + b*k_r]])
+    >>> d.equations.K[1, 1]
+    a**2*k_f + b**2*k_r
     """
     from ..models._templates import template_structure
     from ..models._vehicle import Vehicle
