@@ -1,10 +1,14 @@
 """Frequency-domain benchmarks: FRF against python-control, ride metrics against the time domain.
 
 Run: ``.venv/bin/python benchmarks/bench_frequency.py`` (about a minute). Prints Markdown.
+The ride metrics are timed cold (a new, equal model each call) and warm (the same model again,
+whose pole-residue form and ride channels ridelab keeps), against two time-domain estimates of
+the same figures to 2 %: ridelab's own ``simulate`` and ``scipy.signal.lsim``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import control
@@ -83,31 +87,20 @@ def frf_benchmark() -> list[str]:
 
 
 def ride_benchmark() -> list[str]:
+    import scipy.signal
+
     model = ridelab.build_model(HALF)
     spectrum, speed = class_spectrum("C"), 20.0
     metrics = ridelab.ride_metrics(model, spectrum, speed)
-    t_fd = median_time(lambda: ridelab.ride_metrics(model, spectrum, speed), 30)
+    # warm: the same model again (its pole-residue form and ride channels are kept per model);
+    # cold: a new, equal model each call (dataclasses.replace, made outside the timing)
+    t_warm = median_time(lambda: ridelab.ride_metrics(model, spectrum, speed), 300)
+    copies = iter([dataclasses.replace(model) for _ in range(301)])
+    t_cold = median_time(lambda: ridelab.ride_metrics(next(copies), spectrum, speed), 300)
 
     # the time-domain estimate of the same figures to 2 %: a long simulated ISO road
     road = ridelab.IsoRoad(spectrum, seed=3, dx=0.01)
     outputs = ["body.bounce_acceleration", "front.suspension_deflection", "front.tire_force"]
-
-    def time_domain(duration: float) -> np.ndarray:
-        t = ridelab.time_grid(duration, 1e-3)
-        result = ridelab.simulate(
-            model, t, ridelab.wheel_inputs(model, road, speed, t), outputs=outputs
-        )
-        acceleration = result["body.bounce_acceleration"]
-        weighted = iso_2631_1.weighted_acceleration(acceleration, 1000.0, "Wk")
-        settled = t > 5.0
-        return np.array(
-            [
-                np.sqrt(np.mean(acceleration[settled] ** 2)),
-                np.sqrt(np.mean(weighted[settled] ** 2)),
-                np.sqrt(np.mean(result["front.suspension_deflection"][settled] ** 2)),
-            ]
-        )
-
     expected = np.array(
         [
             metrics.body_acceleration_rms,
@@ -115,41 +108,79 @@ def ride_benchmark() -> list[str]:
             metrics.suspension_travel_rms["front"],
         ]
     )
-    duration, estimate = 20.0, None
-    while duration <= 640.0:
-        estimate = time_domain(duration)
-        if np.max(np.abs(estimate / expected - 1)) <= 0.02:
-            break
-        duration *= 2
-    t_td = median_time(lambda: time_domain(duration), 3)
-    ratio = t_td / t_fd
-    met = "yes" if t_fd <= 5e-3 and ratio >= 100 else "**no**"
-    agreement = np.max(np.abs(estimate / expected - 1))
 
-    # the same estimate with scipy.signal.lsim as the simulator (what one would write by hand)
-    import scipy.signal
+    def figures(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """RMS of the acceleration, its Wk-weighted value and the front travel, settled."""
+        weighted = iso_2631_1.weighted_acceleration(y[0], 1000.0, "Wk")
+        settled = t > 5.0
+        return np.sqrt(np.mean(np.stack([y[0], weighted, y[1]])[:, settled] ** 2, axis=1))
 
-    def lsim_domain() -> None:
+    def with_simulate(duration: float) -> np.ndarray:
+        t = ridelab.time_grid(duration, 1e-3)
+        result = ridelab.simulate(
+            model, t, ridelab.wheel_inputs(model, road, speed, t), outputs=outputs
+        )
+        return figures(t, result.outputs)
+
+    def with_lsim(duration: float) -> np.ndarray:
+        # what one would write by hand: scipy's lsim (linear interpolation of the input, as
+        # ridelab's first-order hold) on the same displacement-input realisation
         t = ridelab.time_grid(duration, 1e-3)
         inputs = ridelab.wheel_inputs(model, road, speed, t)
         system = ridelab.displacement_input_form(model, outputs)
         _, y, _ = scipy.signal.lsim(
             (system.A, system.B, system.Cy, system.Dy), inputs.elevation.T, t, interp=True
         )
-        iso_2631_1.weighted_acceleration(y[:, 0], 1000.0, "Wk")
+        return figures(t, y.T)
 
-    t_lsim = median_time(lsim_domain, 1)
-    lsim_ratio = t_lsim / t_fd
-    return [
-        f"| ride metrics, half car (as above) vs the same estimate with scipy.signal.lsim "
-        f"| {t_fd * 1e3:.2f} ms | lsim time domain ({duration:g} s) {t_lsim * 1e3:.0f} ms "
-        f"| {lsim_ratio:.0f}x | | >= 100x | {'yes' if lsim_ratio >= 100 else '**no**'} |",
-        f"| ride metrics, half car, ISO class C at 20 m/s (frequency domain) "
-        f"| {t_fd * 1e3:.2f} ms "
-        f"| time domain to 2 % ({duration:g} s simulated + Wk filter) {t_td * 1e3:.0f} ms "
-        f"| {ratio:.0f}x | {agreement:.1%} "
-        f"| <= 5 ms, >= 100x | {met} |",
+    rows = []
+    for name, estimate, repeats in (
+        ("ridelab.simulate", with_simulate, 5),
+        ("scipy.signal.lsim", with_lsim, 1),
+    ):
+        duration = 20.0  # doubled until the estimate is within 2 % of the frequency domain
+        agreement = np.max(np.abs(estimate(duration) / expected - 1))
+        while agreement > 0.02 and duration < 640.0:
+            duration *= 2
+            agreement = np.max(np.abs(estimate(duration) / expected - 1))
+        t_td = median_time(lambda estimate=estimate, duration=duration: estimate(duration), repeats)
+        cold, warm = t_td / t_cold, t_td / t_warm
+        met = "yes" if t_cold <= 5e-3 and cold >= 100 else "**no**"
+        rows.append(
+            f"| ride metrics, half car, ISO class C at 20 m/s (frequency domain), vs {name} "
+            f"| {t_cold * 1e3:.2f} ms cold / {t_warm * 1e3:.2f} ms warm "
+            f"| {name} to 2 % ({duration:g} s simulated + Wk filter) {t_td * 1e3:.0f} ms "
+            f"| {cold:.0f}x cold / {warm:.0f}x warm | {agreement:.1%} "
+            f"| <= 5 ms, >= 100x | {met} |"
+        )
+    return [*rows, quadrature_row(model, spectrum, speed)]
+
+
+def quadrature_row(model, spectrum, speed: float) -> str:
+    """Accuracy of the ride-metrics quadrature against a dense trapezoidal reference."""
+    from ridelab.analysis._ride import road_response
+
+    corners = ("front", "rear")
+    outputs = [
+        "body.bounce_acceleration",
+        *(f"{c}.suspension_deflection" for c in corners),
+        *(f"{c}.tire_force" for c in corners),
     ]
+    quadrature = road_response(model, spectrum, speed, outputs)
+    f = np.geomspace(spectrum.n_min * speed, spectrum.n_max * speed, 400_001)
+    dense = road_response(model, spectrum, speed, outputs, frequency_hz=f)
+    psd = np.vstack([dense.psd, dense.psd[0] * iso_2631_1.weighting_magnitude("Wk", f) ** 2])
+    u, g = np.log(f), psd * f
+    fine, coarse = np.trapezoid(g, u, axis=-1), np.trapezoid(g[:, ::2], u[::2], axis=-1)
+    reference = np.sqrt((4 * fine - coarse) / 3)  # Richardson: trapezoids to ~1e-12
+    weight = iso_2631_1.weighting_magnitude("Wk", quadrature.frequency_hz)
+    ours = np.append(quadrature.rms(), quadrature.rms(weight)[0])
+    difference = float(np.max(np.abs(ours / reference - 1)))
+    return (
+        f"| ride-metrics quadrature, half car (7 RMS figures) "
+        f"| {quadrature.frequency_hz.size} nodes | trapezoids on {f.size:.0e} points, Richardson "
+        f"| | {difference:.1e} | far below 2 % | {'yes' if difference <= 1e-6 else '**no**'} |"
+    )
 
 
 def main() -> None:

@@ -15,6 +15,7 @@ by a tyre ``d`` metres behind the front one is delayed by ``d / V``: a factor
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -22,14 +23,17 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..models._linear import LinearModel
-from ._discrete import displacement_input_form
+from ._discrete import displacement_input_form, stack_displacement_input_forms
 
 __all__ = [
+    "EIGENVECTOR_CONDITION_LIMIT",
     "FrequencyResponse",
+    "PoleResidueForm",
     "TransferFunction",
     "frequency_response",
     "frequency_response_batch",
     "harmonic_steady_state",
+    "pole_residue_form",
     "road_frequency_response",
     "transfer_functions",
 ]
@@ -63,6 +67,108 @@ class FrequencyResponse:
         return self.omega / (2.0 * np.pi)
 
 
+#: Eigenvector condition number [-] above which the pole-residue form is not trusted
+#: (near-repeated or defective modes) and the batched second-order solve is used instead.
+EIGENVECTOR_CONDITION_LIMIT = 1e8
+
+#: Pole-residue forms by model (weakly: a form goes with its model) and channel selection.
+_FORMS: weakref.WeakKeyDictionary[LinearModel, dict[tuple[str, ...], PoleResidueForm]] = (
+    weakref.WeakKeyDictionary()
+)
+_FORMS_PER_MODEL = 8
+
+
+@dataclass(frozen=True, eq=False)
+class PoleResidueForm:
+    """``H(jw) = right diag(1 / (jw - eigenvalues)) left + Dy + jw Ey`` of chosen channels.
+
+    Attributes
+    ----------
+    eigenvalues
+        Eigenvalues of the state matrix [rad/s], ``(2n,)``.
+    left
+        ``V^-1 B``, ``(2n, m)`` (``V`` the eigenvectors).
+    right
+        ``Cy V``, ``(p, 2n)``.
+    Dy, Ey
+        Feedthroughs of ``r`` and ``r'``, ``(p, m)``.
+    condition
+        1-norm condition number of the eigenvectors [-] (within a factor ``2n`` of the
+        2-norm one): the form is exact to rounding only below
+        :data:`EIGENVECTOR_CONDITION_LIMIT`.
+    outputs, units
+        Channel labels and SI units.
+    """
+
+    eigenvalues: NDArray[np.complex128]
+    left: NDArray[np.complex128]
+    right: NDArray[np.complex128]
+    Dy: NDArray[np.float64]
+    Ey: NDArray[np.float64]
+    condition: float
+    outputs: tuple[str, ...]
+    units: tuple[str, ...]
+
+    @property
+    def trusted(self) -> bool:
+        """True when the eigenvectors are well conditioned enough for the form."""
+        return self.condition < EIGENVECTOR_CONDITION_LIMIT
+
+
+def pole_residue_form(model: LinearModel, outputs: Sequence[str] | None = None) -> PoleResidueForm:
+    """Return the pole-residue form of the displacement-input realisation's channels.
+
+    One eigendecomposition of the state matrix ``A = V diag(lambda) V^-1`` turns
+    ``Cy (jw I - A)^-1 B`` into ``(Cy V) diag(1 / (jw - lambda)) (V^-1 B)``. Models are
+    frozen, so the form is kept for each model (by identity, while the model lives) and
+    channel selection: a second call is a dictionary look-up.
+
+    Parameters
+    ----------
+    model
+        The linear model.
+    outputs
+        Channel labels, all if omitted.
+
+    Returns
+    -------
+    PoleResidueForm
+    """
+    labels = model.channel_labels if outputs is None else tuple(outputs)
+    forms = _FORMS.get(model)
+    if forms is not None and labels in forms:
+        return forms[labels]
+    units = tuple(model.channel(o).unit for o in labels)  # raises for an unknown label
+    # the stacked form of one model: its wrapper would only repeat the channel look-ups
+    stacked = stack_displacement_input_forms([model], labels)
+    A, B, Cy, Dy, Ey = (stacked[name][0] for name in ("A", "B", "Cy", "Dy", "Ey"))
+    eigenvalues, vectors = np.linalg.eig(A)
+    try:
+        inverse = np.linalg.inv(vectors)
+    except np.linalg.LinAlgError:  # defective: exactly dependent eigenvectors
+        inverse = np.full_like(vectors, np.nan)
+    # 1-norm condition number from the inverse needed anyway (an SVD would cost as much as eig)
+    condition = float(np.abs(vectors).sum(axis=0).max() * np.abs(inverse).sum(axis=0).max())
+    form = PoleResidueForm(
+        eigenvalues=eigenvalues,
+        left=inverse @ B,
+        right=Cy @ vectors,
+        Dy=Dy,
+        Ey=Ey,
+        condition=condition if np.isfinite(condition) else float("inf"),
+        outputs=labels,
+        units=units,
+    )
+    for array in (form.eigenvalues, form.left, form.right, form.Dy, form.Ey):
+        array.setflags(write=False)
+    if forms is None:
+        forms = _FORMS.setdefault(model, {})
+    if len(forms) >= _FORMS_PER_MODEL:  # a few channel selections per model, oldest out
+        forms.pop(next(iter(forms)))
+    forms[labels] = form
+    return form
+
+
 def frequency_response(
     model: LinearModel, omega: ArrayLike, outputs: Sequence[str] | None = None
 ) -> FrequencyResponse:
@@ -87,23 +193,17 @@ def frequency_response(
     FrequencyResponse
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    chosen = model.channels if outputs is None else tuple(model.channel(o) for o in outputs)
-    labels = tuple(ch.label for ch in chosen)
-    units = tuple(ch.unit for ch in chosen)
-    system = displacement_input_form(model, labels)
-    eigenvalues, vectors = np.linalg.eig(system.A)
-    if np.linalg.cond(vectors) < 1e8:
-        left = np.linalg.solve(vectors, system.B)  # (2n, m)
-        right = system.Cy @ vectors  # (p, 2n)
-        residues = right[:, :, None] * left[None, :, :]  # (p, 2n, m)
+    form = pole_residue_form(model, outputs)
+    if form.trusted:
+        residues = form.right[:, :, None] * form.left[None, :, :]  # (p, 2n, m)
         p, order, m = residues.shape
-        poles = 1.0 / (1j * omega[:, None] - eigenvalues[None, :])  # (K, 2n)
+        poles = 1.0 / (1j * omega[:, None] - form.eigenvalues[None, :])  # (K, 2n)
         H = (poles @ residues.transpose(1, 0, 2).reshape(order, p * m)).reshape(-1, p, m)
-        H += system.Dy
-        if np.any(system.Ey):
-            H += 1j * omega[:, None, None] * system.Ey
-        return FrequencyResponse(omega, H, labels, model.inputs, units)
-    return _second_order_response(model, omega, chosen)
+        H += form.Dy
+        if np.any(form.Ey):
+            H += 1j * omega[:, None, None] * form.Ey
+        return FrequencyResponse(omega, H, form.outputs, model.inputs, form.units)
+    return _second_order_response(model, omega, tuple(model.channel(o) for o in form.outputs))
 
 
 def _second_order_response(
@@ -303,7 +403,6 @@ def frequency_response_batch(
         ``H[v, k, i, j]``, shape ``(n_models, K, p, m)``.
     """
     from .._errors import ModelError
-    from ._discrete import stack_displacement_input_forms
 
     if not models:
         raise ModelError("the batch is empty")
