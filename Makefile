@@ -1,9 +1,10 @@
-# The two entry points: `make run` (the main job on the default vehicle) and `make test`.
+# The two entry points: `make run` (the main job: the reproduction of Palli et al. 2022 and the
+# report of its vehicle, into out/) and `make test`.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 
-.PHONY: run test lint clean
+.PHONY: run test lint chromium clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -18,14 +19,21 @@ $(VENV)/.installed-dev: pyproject.toml | $(BIN)/python
 	touch $@ $(VENV)/.installed
 
 run: $(VENV)/.installed
-	$(BIN)/ridelab modes
+	$(BIN)/ridelab reproduce palli2022 --out out
+	@echo "open $(abspath out/report.html) in a browser"
 
 lint: $(VENV)/.installed-dev
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
-test: lint
+# the report's browser test needs a headless Chromium (Debian's package; root here and on CI)
+chromium:
+	@command -v chromium >/dev/null || (apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends chromium \
+		>/dev/null)
+
+test: lint chromium
 	$(BIN)/python -m pytest
 
 clean:
-	rm -rf $(VENV) .pytest_cache .ruff_cache .hypothesis
+	rm -rf $(VENV) .pytest_cache .ruff_cache .hypothesis out

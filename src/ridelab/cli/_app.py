@@ -18,6 +18,7 @@ from rich.table import Table
 from .._errors import RidelabError
 from .._units import SI_SYMBOL
 from ._identify import identify_command
+from ._report import report_command, reproduce_command
 
 app = typer.Typer(
     name="ridelab",
@@ -661,6 +662,8 @@ def comfort_command(
 
 
 app.command("identify")(identify_command)
+app.command("report")(report_command)
+app.command("reproduce")(reproduce_command)
 
 
 def main(argv: list[str] | None = None) -> Any:

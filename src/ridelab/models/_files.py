@@ -8,7 +8,9 @@ by pydantic models generated from the template specs; every error becomes one
 
 from __future__ import annotations
 
+import math
 import tomllib
+from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -24,11 +26,16 @@ from ._vehicle import TEMPLATES, Body, Coil, Corner, Vehicle, check_template
 
 __all__ = [
     "DEFAULT_PRESET",
+    "PUBLISHED_QUANTITIES",
+    "Published",
+    "PublishedValue",
     "list_presets",
     "load_model",
     "load_structure",
     "load_vehicle",
+    "parse_published",
     "parse_vehicle",
+    "published_values",
     "read_vehicle_file",
 ]
 
@@ -184,6 +191,193 @@ def _inertia(body: Any, axis: str) -> float | None:
     return inertia
 
 
+#: Quantities a ``[published]`` table may compare, ``<group>.<mode label>.<field>``, and the
+#: unit each value must be given in (exactly this text: ``rad/s`` and ``Hz`` are both
+#: ``1/s`` to pint, so the unit is checked as written, not converted). ``shape.<coordinate>``
+#: is a component of the undamped shape scaled so that its largest component is +1.
+PUBLISHED_QUANTITIES: dict[str, dict[str, str]] = {
+    "damped": {
+        "real_part": "1/s",
+        "damped_frequency": "rad/s",
+        "natural_frequency": "rad/s",
+        "natural_frequency_hz": "Hz",
+        "damping_ratio": "",
+    },
+    "undamped": {
+        "frequency": "rad/s",
+        "frequency_hz": "Hz",
+        "node": "m",
+        "shape": "",
+    },
+}
+
+#: Relative difference [-] within which a ridelab value agrees with a published one, unless
+#: the ``[published]`` table gives its own ``tolerance``.
+PUBLISHED_TOLERANCE = 0.005
+
+
+@dataclass(frozen=True)
+class PublishedValue:
+    """One number a source prints for a vehicle, to compare ridelab's against.
+
+    Attributes
+    ----------
+    quantity
+        ``damped.<label>.<field>`` or ``undamped.<label>.<field>`` (see
+        :data:`PUBLISHED_QUANTITIES`), e.g. ``"undamped.bounce.frequency"``.
+    value
+        The printed value, in ``unit``.
+    unit
+        The unit of ``quantity``: ``rad/s``, ``Hz``, ``1/s``, ``m`` or ``""``.
+    where
+        Where the source prints it, e.g. ``"Eq. 9"``.
+    note
+        Free text, e.g. how the value was converted.
+    """
+
+    quantity: str
+    value: float
+    unit: str
+    where: str = ""
+    note: str = ""
+
+    @property
+    def parts(self) -> tuple[str, str, str]:
+        """``(group, mode label, field)``; ``field`` may be ``shape.<coordinate>``."""
+        group, rest = self.quantity.split(".", 1)
+        if ".shape." in rest:
+            label, coordinate = rest.split(".shape.", 1)
+            return group, label, f"shape.{coordinate}"
+        label, field = rest.rsplit(".", 1)
+        return group, label, field
+
+
+@dataclass(frozen=True)
+class Published:
+    """The published values of a vehicle (a file's ``[published]`` table).
+
+    Attributes
+    ----------
+    source
+        The citation of the values (empty when the file has none).
+    tolerance
+        Relative difference [-] within which ridelab agrees with a value.
+    values
+        The values, in the file's order (empty when the file has none).
+    """
+
+    source: str = ""
+    tolerance: float = PUBLISHED_TOLERANCE
+    values: tuple[PublishedValue, ...] = ()
+
+
+def _published_value(entry: Any, where: str) -> PublishedValue:
+    if not isinstance(entry, dict):
+        raise VehicleFileError(f"{where}: expected a table, got {type(entry).__name__}")
+    allowed = ("quantity", "value", "unit", "where", "note")
+    for key in entry:
+        if key not in allowed:
+            hint = did_you_mean(key, list(allowed)) or f"; expected one of {', '.join(allowed)}"
+            raise VehicleFileError(f"{where}.{key}: unknown key{hint}")
+    for key in ("quantity", "value", "unit"):
+        if key not in entry:
+            raise VehicleFileError(f"{where}.{key}: missing")
+    for key in ("quantity", "unit", "where", "note"):
+        if key in entry and not isinstance(entry[key], str):
+            raise VehicleFileError(f"{where}.{key}: expected a string, got {entry[key]!r}")
+    value = entry["value"]
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise VehicleFileError(f"{where}.value: expected a finite number, got {value!r}")
+    quantity = entry["quantity"]
+    group, _, rest = quantity.partition(".")
+    if group not in PUBLISHED_QUANTITIES or "." not in rest:
+        raise VehicleFileError(
+            f"{where}.quantity: {quantity!r}: expected damped.<mode>.<field> or "
+            "undamped.<mode>.<field>"
+        )
+    fields = PUBLISHED_QUANTITIES[group]
+    if ".shape." in rest:
+        label, _, coordinate = rest.partition(".shape.")
+        field = "shape"
+        if group != "undamped" or not label or not coordinate:
+            raise VehicleFileError(
+                f"{where}.quantity: {quantity!r}: expected undamped.<mode>.shape.<coordinate>"
+            )
+    else:
+        label, _, field = rest.rpartition(".")
+        if field not in fields or not label:
+            raise VehicleFileError(
+                f"{where}.quantity: {quantity!r}: unknown field {field!r}"
+                f"{did_you_mean(field, list(fields))}; expected one of {', '.join(fields)}"
+            )
+    unit = entry["unit"]
+    if unit != fields[field]:
+        expected = repr(fields[field]) if fields[field] else '"" (a ratio)'
+        raise VehicleFileError(f"{where}.unit: {unit!r} for {quantity!r}: expected {expected}")
+    return PublishedValue(
+        quantity, float(value), unit, entry.get("where", ""), entry.get("note", "")
+    )
+
+
+def parse_published(table: Any) -> Published:
+    """Validate a ``[published]`` table: ``source``, optional ``tolerance``, ``[[values]]``.
+
+    Parameters
+    ----------
+    table
+        The parsed TOML table.
+
+    Returns
+    -------
+    Published
+
+    Raises
+    ------
+    VehicleFileError
+        With one line naming the first offending key.
+
+    Examples
+    --------
+    >>> p = parse_published({"source": "Rao (2011)", "values": [
+    ...     {"quantity": "undamped.bounce.frequency", "value": 5.8593, "unit": "rad/s"}]})
+    >>> p.values[0].parts, p.tolerance
+    (('undamped', 'bounce', 'frequency'), 0.005)
+    """
+    if not isinstance(table, dict):
+        raise VehicleFileError(f"published: expected a table, got {type(table).__name__}")
+    allowed = ("source", "tolerance", "values")
+    for key in table:
+        if key not in allowed:
+            hint = did_you_mean(key, list(allowed)) or f"; expected one of {', '.join(allowed)}"
+            raise VehicleFileError(f"published.{key}: unknown key{hint}")
+    source = table.get("source")
+    if not isinstance(source, str) or not source.strip():
+        raise VehicleFileError("published.source: missing; cite where the values are printed")
+    tolerance = table.get("tolerance", PUBLISHED_TOLERANCE)
+    if isinstance(tolerance, bool) or not isinstance(tolerance, int | float):
+        raise VehicleFileError(f"published.tolerance: expected a number, got {tolerance!r}")
+    if not 0 < tolerance < 1:
+        raise VehicleFileError(f"published.tolerance: {tolerance:g} must be between 0 and 1")
+    values = table.get("values")
+    if not isinstance(values, list) or not values:
+        raise VehicleFileError(
+            "published.values: missing; give one [[published.values]] table per value"
+        )
+    return Published(
+        source,
+        float(tolerance),
+        tuple(_published_value(v, f"published.values[{i}]") for i, v in enumerate(values)),
+    )
+
+
+def _without_published(data: dict[str, Any]) -> dict[str, Any]:
+    """Return the document without its ``[published]`` table, which is checked on the way."""
+    if "published" not in data:
+        return data
+    parse_published(data["published"])
+    return {key: value for key, value in data.items() if key != "published"}
+
+
 def parse_vehicle(data: dict[str, Any]) -> Vehicle:
     """Validate the contents of a vehicle file and return the :class:`Vehicle`.
 
@@ -202,6 +396,7 @@ def parse_vehicle(data: dict[str, Any]) -> Vehicle:
     VehicleFileError
         With one line naming the first offending field.
     """
+    data = _without_published(data)
     if "model" not in data:
         raise VehicleFileError(f"model: missing; expected one of {', '.join(TEMPLATES)}")
     template = data["model"]
@@ -362,7 +557,7 @@ def load_structure(name_or_path: str | Path | None = None) -> Structure:
     if not _is_model_file(data):
         return template_structure(read_vehicle_file(path))
     try:
-        return parse_structure(data)
+        return parse_structure(_without_published(data))
     except VehicleFileError as exc:
         raise VehicleFileError(f"{path}: {exc}") from None
 
@@ -478,3 +673,45 @@ def load_vehicle(name_or_path: str | Path | None = None) -> Vehicle:
     raise VehicleFileError(
         f"vehicle {text!r}: no such file or preset{hint}; presets: {', '.join(sorted(presets))}"
     )
+
+
+def published_values(name_or_path: str | Path | None = None) -> Published:
+    """Return the published values a preset or file carries (its ``[published]`` table).
+
+    Parameters
+    ----------
+    name_or_path
+        A preset name, a vehicle file or a model file; the default preset if None.
+
+    Returns
+    -------
+    Published
+        Empty (no source, no values) when the file has no ``[published]`` table.
+
+    Raises
+    ------
+    VehicleFileError
+        For an unknown preset or a bad file or table, in one line.
+
+    Examples
+    --------
+    >>> p = published_values("rao-car")
+    >>> [(v.quantity, v.value) for v in p.values][:2]
+    [('undamped.bounce.frequency', 5.8593), ('undamped.pitch.frequency', 9.4341)]
+    """
+    text = DEFAULT_PRESET if name_or_path is None else str(name_or_path)
+    presets = _preset_files()
+    if text in presets:
+        data = tomllib.loads(presets[text].read_text(encoding="utf-8"))
+        where = ""
+    else:
+        load_structure(text)  # the file itself must be valid; unknown presets fail here
+        path = Path(text)
+        data = _read_toml(path)
+        where = f"{path}: "
+    if "published" not in data:
+        return Published()
+    try:
+        return parse_published(data["published"])
+    except VehicleFileError as exc:
+        raise VehicleFileError(f"{where}{exc}") from None
