@@ -82,6 +82,7 @@ TARGET_SINGLE_SPEEDUP = 50.0  # ridelab.simulate vs lsim (FOH), whole call
 TARGET_REL_DIFF = 1e-9  # max |y - y_lsim| / max |y_lsim| per channel
 TARGET_BATCH_THROUGHPUT = 2e8  # state * steps / s
 TARGET_BATCH_SPEEDUP = 200.0  # vs looping lsim
+TARGET_MEMORY = 2.0  # peak growth of a 1e6-step full-car simulate / its outputs array
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -430,80 +431,105 @@ def initial_state(model) -> tuple[np.ndarray, np.ndarray]:
 def single_breakdown(model, time_, road, q0, qdot0, repeats: int) -> list[tuple[str, Timing]]:
     """Time each stage of ``ridelab.simulate`` by replicating it with the private functions."""
     from ridelab.analysis import _simulate as sim
-    from ridelab.analysis._discrete import discretize_foh, displacement_input_form
-    from ridelab.analysis._kernels import recurrence
+    from ridelab.analysis._discrete import (
+        discretize_foh,
+        displacement_input_form,
+        recurrence_form,
+    )
+    from ridelab.analysis._kernels import dense_recurrence, modal_recurrence
 
-    dt = float(time_[1] - time_[0])
-    system, _, _, U, Ud = sim._prepare(model, time_, road, None)
-    n, N, p = model.n_dof, time_.size, len(system.outputs)
-    x0 = np.concatenate([q0, qdot0 - system.G @ U[0]])
-    A, B = system.A, system.B
-    discrete = discretize_foh(A, B, dt)
-    m = model.n_inputs
-    block = np.zeros((2 * n + 2 * m, 2 * n + 2 * m))
-    block[: 2 * n, : 2 * n] = system.A * dt
-    block[: 2 * n, 2 * n : 2 * n + m] = system.B * dt
-    block[2 * n : 2 * n + m, 2 * n + m :] = np.eye(m)
-    X = np.empty((N, 2 * n))
-    W = np.empty((N - 1, 2 * n))
-    Y = np.empty((N, p))
+    prepared = sim._prepare(model, time_, road, None)
+    system, dt, U = prepared.system, prepared.dt, prepared.elevation
+    n, N = system.n_states, time_.size
+    x0 = np.concatenate([q0, qdot0 - system.G @ U[:, 0]])
+    discrete = discretize_foh(system.A, system.B, dt)
+    modal = recurrence_form(discrete, prepared.eigenvalues, prepared.eigenvectors)
+    dense = recurrence_form(discrete, prepared.eigenvalues, prepared.eigenvectors, modal=False)
+    if not modal.modal:
+        raise RuntimeError("the modal recurrence was not chosen for this model")
+    rate = road.rate if np.any(system.Ey) else None
+    G = np.hstack(
+        [system.Cy @ modal.T, system.Cy @ modal.F1 + system.Dy]
+        + ([system.Ey] if rate is not None else [])
+    )
+    block = min(sim._BLOCK, N)
+    blocks = [(start, min(start + block, N)) for start in range(0, N, block)]
+    W = np.empty((block, n))
+    Z = np.empty((block + 1, G.shape[1]))
+    Z[0, :n] = modal.initial_state(x0, U[:, 0])
+    Y = np.empty((N, G.shape[0]))
+    G_T = np.ascontiguousarray(G.T)
+    Ud = U if rate is None else rate
 
-    def input_gemm():
-        for start in range(0, N - 1, sim._BLOCK):
-            stop = min(start + sim._BLOCK, N - 1)
-            np.matmul(U[start:stop], discrete.F0.T, out=W[start:stop])
-            W[start:stop] += U[start + 1 : stop + 1] @ discrete.F1.T
+    def forcing():
+        for start, stop in blocks:
+            np.matmul(U[:, start:stop].T, modal.Gamma.T, out=W[: stop - start])
 
-    def output_gemm():
-        for start in range(0, N, sim._BLOCK):
-            stop = min(start + sim._BLOCK, N)
-            np.matmul(X[start:stop], system.Cy.T, out=Y[start:stop])
-            Y[start:stop] += U[start:stop] @ system.Dy.T + Ud[start:stop] @ system.Ey.T
+    def recurrence(form):
+        kernel = modal_recurrence if form.modal else dense_recurrence
+        first = (form.pairs, form.reals) if form.modal else (form.Phi,)
 
-    def output_state_term():
-        for start in range(0, N, sim._BLOCK):
-            stop = min(start + sim._BLOCK, N)
-            np.matmul(X[start:stop], system.Cy.T, out=Y[start:stop])
+        def run():
+            for start, stop in blocks:
+                kernel(*first, W[: stop - start], U, Ud, start, Z[: stop - start + 1])
 
-    def output_road_terms():
-        for start in range(0, N, sim._BLOCK):
-            stop = min(start + sim._BLOCK, N)
-            Y[start:stop] += U[start:stop] @ system.Dy.T + Ud[start:stop] @ system.Ey.T
+        return run
 
-    def threadpool_context():
-        with threadpool_limits(1, user_api="blas"):
-            pass
+    def outputs():
+        for start, stop in blocks:
+            np.matmul(Z[: stop - start], G_T, out=Y[start:stop])
 
-    controller = threadpoolctl.ThreadpoolController()
+    def outputs_2_blas_threads():
+        with threadpool_limits(2, user_api="blas"):
+            outputs()
 
-    def controller_context():
-        with controller.limit(limits=1, user_api="blas"):
-            pass
+    def outputs_in_cache():
+        # the same products into one block-sized array: what is left without the memory traffic
+        # and first-touch page faults of the (p, N) result
+        for start, stop in blocks:
+            np.matmul(Z[: stop - start], G_T, out=Y[: stop - start])
 
-    input_gemm()
+    def fresh_outputs():
+        fresh = np.empty((N, G.shape[0]))
+        for start, stop in blocks:
+            np.matmul(Z[: stop - start], G_T, out=fresh[start:stop])
+        return fresh
+
+    def fresh_channel_major():
+        # the layout of a first draft: each block touches every channel's row, and so every
+        # page of the fresh array in its first block
+        fresh = np.empty((G.shape[0], N))
+        for start, stop in blocks:
+            np.matmul(G, Z[: stop - start].T, out=fresh[:, start:stop])
+        return fresh
+
+    def sequential_outputs():
+        # the previous design: all states first, then one product over all steps
+        Zall = np.empty((N, G.shape[1]))
+        return Zall @ G.T
+
+    forcing()
     stages = [
-        ("check_time_step (eigvals)", lambda: sim.check_time_step(model, dt)),
-        ("displacement_input_form", lambda: displacement_input_form(model)),
         (
-            "_prepare total (checks, form, U/Ud copies)",
+            "_prepare (checks, displacement-input form, eig)",
             lambda: sim._prepare(model, time_, road, None),
         ),
+        ("  of which displacement_input_form", lambda: displacement_input_form(model)),
+        ("  of which np.linalg.eig(A)", lambda: np.linalg.eig(system.A)),
+        ("discretize_foh (expm)", lambda: discretize_foh(system.A, system.B, dt)),
         (
-            "discretize_foh (expm + threadpool_limits)",
-            lambda: discretize_foh(system.A, system.B, dt),
+            "recurrence_form (modal basis, blocks)",
+            lambda: recurrence_form(discrete, prepared.eigenvalues, prepared.eigenvectors),
         ),
-        ("  of which scipy.linalg.expm alone", lambda: scipy.linalg.expm(block)),
-        ("  of which threadpool_limits enter/exit", threadpool_context),
-        ("  for comparison: one ThreadpoolController's .limit(1)", controller_context),
-        ("input GEMM (W = U F0' + U+ F1')", input_gemm),
-        ("recurrence (numba loop)", lambda: recurrence(discrete.Phi, W, x0, X)),
-        ("output GEMM (Y = X Cy' + U Dy' + U' Ey')", output_gemm),
-        ("  of which X Cy' (into Y)", output_state_term),
-        ("  of which Y += U Dy' + U' Ey' (Ey is all zero here)", output_road_terms),
-        (
-            "np.empty X, W, Y",
-            lambda: (np.empty((N, 2 * n)), np.empty((N - 1, 2 * n)), np.empty((N, p))),
-        ),
+        ("forcing products (W = U' Gamma', by blocks)", forcing),
+        ("modal recurrence (numba, by blocks)", recurrence(modal)),
+        ("  for comparison: dense recurrence (fallback)", recurrence(dense)),
+        ("output products (Y = [z u] G', by blocks, into Y)", outputs),
+        ("  same, into one cache-sized block", outputs_in_cache),
+        ("  same, 2 BLAS threads", outputs_2_blas_threads),
+        ("  for comparison: one product over all steps (fresh Z, Y)", sequential_outputs),
+        ("  same, into a fresh (N, p) array (as simulate does)", fresh_outputs),
+        ("  same, into a fresh (p, N) array (channel-major)", fresh_channel_major),
     ]
     return [(label, measure(fn, repeats)[0]) for label, fn in stages]
 
@@ -635,11 +661,11 @@ def bench_single(report: Report, sizes: Sizes, start_threads: int) -> None:
         except Exception as error:  # private internals changed: keep the public results
             report.notes.append(f"single-run breakdown skipped ({label}): {error!r}")
             continue
-        loop = dict(stages)["recurrence (numba loop)"]
+        loop = dict(stages)["modal recurrence (numba, by blocks)"]
         stages += [("whole ridelab.simulate call", t_rl), ("lsim FOH whole call", t_ls)]
         columns.append(
             [(name, f"{1e3 * t.median:.3f} ms") for name, t in stages]
-            + [("lsim / recurrence alone", f"{t_ls.median / loop.median:.0f}x")]
+            + [("lsim / modal recurrence alone", f"{t_ls.median / loop.median:.0f}x")]
         )
     if len(columns) == 2:
         for (name, a), (_, b) in zip(*columns, strict=True):
@@ -683,17 +709,18 @@ def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[st
     def prepare_all():
         systems, discretes = [], []
         for mod in models:
-            s, _, _, _, _ = sim._prepare(mod, time_, road, outputs)
+            s = sim._prepare(mod, time_, road, outputs).system
             systems.append(s)
             discretes.append(discretize_foh(s.A, s.B, dt))
         return systems, discretes
 
     t_prep, (systems, discretes) = measure(prepare_all, max(1, repeats // 2))
-    _, _, _, U, Ud = sim._prepare(model, time_, road, outputs)
+    prepared = sim._prepare(model, time_, road, outputs)
+    U, Ud = prepared.elevation, prepared.rate
     n_chunks = -(-n_var // LANES)
 
     def chunk_all():
-        x0 = [np.concatenate([np.zeros(model.n_dof), -s.G @ U[0]]) for s in systems]
+        x0 = [np.concatenate([np.zeros(model.n_dof), -s.G @ U[:, 0]]) for s in systems]
         return [
             sim._chunked([d.Phi for d in discretes], n_chunks),
             sim._chunked([d.F0 for d in discretes], n_chunks),
@@ -1055,16 +1082,16 @@ def bench_memory(report: Report, sizes: Sizes) -> None:
         }
     ours = report.raw["memory/ridelab.simulate"]
     lsim = report.raw["memory/scipy.signal.lsim (FOH)"]["rss"]
-    # simulate frees W before it allocates Y: X, U, U' and Y are alive together
-    expected = (n_states + 2 * m + p) / p
+    # simulate steps block by block into the result: only a block's forcing and states besides it
+    ratio = ours["rss"]["peak_bytes"] / out_bytes
     report.rows.append(
         Row(
             f"3. peak memory growth, full car, {N - 1:.0e} steps, all {p} outputs "
             "(x outputs array)",
-            f"{ours['tracemalloc_peak_bytes'] / out_bytes:.2f}x traced, "
-            f"{ours['rss']['peak_bytes'] / out_bytes:.2f}x RSS",
+            f"{ours['tracemalloc_peak_bytes'] / out_bytes:.2f}x traced, {ratio:.2f}x RSS",
             f"lsim {lsim['peak_bytes'] / out_bytes:.2f}x RSS" if lsim else "lsim skipped",
-            target=f"(none set; X + U + U' + Y alone are {expected:.2f}x, one pass 1.00x)",
+            target=f"<= {TARGET_MEMORY:g}x (one pass 1.00x)",
+            met=verdict(max(ratio, ours["tracemalloc_peak_bytes"] / out_bytes) <= TARGET_MEMORY),
         )
     )
 
@@ -1086,11 +1113,13 @@ model = build_model(car)
 grid = ridelab.time_grid(1.0, 1e-3)
 road = ridelab.wheel_inputs(model, ridelab.parse_road("iso8608:class=C,seed=1"), 20.0, grid)
 kernel = 0.0
-if sys.argv[1:] == ["kernel-first"]:  # load (or compile) the recurrence alone, first
+if sys.argv[1:] == ["kernel-first"]:  # load (or compile) the modal recurrence alone, first
     import numpy as np
-    from ridelab.analysis._kernels import recurrence
+    from ridelab.analysis._kernels import modal_recurrence
     tk = time.perf_counter()
-    recurrence(np.eye(8), np.zeros((3, 8)), np.zeros(8), np.empty((4, 8)))
+    U = np.zeros((2, 4))
+    U.setflags(write=False)  # as the road's arrays are
+    modal_recurrence(np.zeros((4, 4)), np.zeros(0), np.zeros((3, 8)), U, U, 0, np.zeros((4, 10)))
     kernel = time.perf_counter() - tk
 t2 = time.perf_counter()
 ridelab.simulate(model, grid, road)

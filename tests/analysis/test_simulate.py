@@ -237,7 +237,9 @@ def test_batch_equals_one_by_one():
     batch = simulate_batch(models, t, road, outputs=outputs, store=True)
     for i in (0, 33, 69):
         single = simulate(models[i], t, road, outputs=outputs)
-        np.testing.assert_allclose(batch.outputs[i], single.outputs, rtol=1e-10, atol=1e-12)
+        # relative to each channel's largest value: the two step different recurrences (the
+        # batch a dense one, simulate a modal one), so samples near zero differ by rounding
+        assert relative_error(batch.outputs[i], single.outputs) < 1e-12
         np.testing.assert_allclose(
             batch.rms[i], np.sqrt(np.mean(single.outputs**2, axis=1)), rtol=1e-10
         )

@@ -31,8 +31,10 @@ from ..models._linear import LinearModel
 __all__ = [
     "DiscreteSystem",
     "DisplacementInputSystem",
+    "Recurrence",
     "discretize_foh",
     "displacement_input_form",
+    "recurrence_form",
     "stack_displacement_input_forms",
 ]
 
@@ -125,9 +127,11 @@ def stack_displacement_input_forms(
     K = np.stack([m.K for m in models])
     Kr = np.stack([m.Kr for m in models])
     Cr = np.stack([m.Cr for m in models])
+    # each model's channels looked up once (by label), not once per row and field
+    chosen = [_channels(m, outputs) for m in models]
     rows = {
-        name: np.stack(
-            [np.array([getattr(m.channel(o), name) for o in outputs]) for m in models]
+        name: np.array(
+            [[getattr(channel, name) for channel in channels] for channels in chosen]
         ).reshape(len(models), len(outputs), -1)
         for name in ("displacement", "velocity", "acceleration", "road", "road_rate")
     }
@@ -148,6 +152,17 @@ def stack_displacement_input_forms(
     Dy = rows["road"] + rows["velocity"] @ G + Da @ H
     Ey = rows["road_rate"] + Da @ G
     return {"A": A, "B": np.concatenate([G, H], axis=1), "Cy": Cy, "Dy": Dy, "Ey": Ey, "G": G}
+
+
+def _channels(model: LinearModel, labels: Sequence[str]) -> list:
+    """Return the model's channels called ``labels``, in that order.
+
+    An unknown label goes to ``model.channel``, which raises with a suggestion.
+    """
+    by_label: dict[str, object] = {}
+    for channel in model.channels:
+        by_label.setdefault(channel.label, channel)  # the first of a label, as model.channel
+    return [by_label[label] if label in by_label else model.channel(label) for label in labels]
 
 
 @lru_cache(maxsize=1)
@@ -206,3 +221,158 @@ def discretize_foh(A: FloatArray, B: FloatArray, dt: float) -> DiscreteSystem:
     G1 = E[:n, n : n + m]
     G2 = E[:n, n + m :]
     return DiscreteSystem(Phi=Phi.copy(), F0=G1 - G2, F1=G2.copy(), dt=float(dt))
+
+
+#: Largest condition number of the modal basis for which :func:`recurrence_form` steps in
+#: modal coordinates (see its notes: the modal error is then at most about 1e-10).
+MODAL_CONDITION_LIMIT = 1e3
+
+#: Largest off-block part of ``T^-1 Phi T``, relative to its largest entry, that the modal
+#: recurrence may drop.
+MODAL_RESIDUAL_LIMIT = 1e-12
+
+
+@dataclass(frozen=True, eq=False)
+class Recurrence:
+    """The first-order-hold recurrence in the coordinates it is stepped in.
+
+    ``z[k+1] = L z[k] + Gamma u[k]`` and ``x[k] = T z[k] + F1 u[k]``: with
+    ``xi = x - F1 u`` the map ``x[k+1] = Phi x[k] + F0 u[k] + F1 u[k+1]`` of
+    :class:`DiscreteSystem` becomes ``xi[k+1] = Phi xi[k] + (Phi F1 + F0) u[k]``,
+    one input product a step instead of two, and ``z = T^-1 xi``.
+
+    Attributes
+    ----------
+    modal
+        ``True``: ``T`` holds real modal vectors and ``L`` is block diagonal
+        (``pairs``, ``reals``); ``False``: ``T = I`` and ``L = Phi`` (dense).
+    T, Gamma, F1
+        ``(n, n)``, ``(n, m)``, ``(n, m)``.
+    pairs
+        ``(P, 4)``: the 2 x 2 diagonal blocks of ``L``, row by row, one per
+        complex pair of eigenvalues, acting on the states ``2 i, 2 i + 1``.
+    reals
+        ``(R,)``: the 1 x 1 blocks (real eigenvalues), acting on the last ``R``
+        states.
+    Phi
+        ``(n, n)``: ``L`` of the dense form.
+    condition
+        2-norm condition number of the modal basis, also when it was too large and
+        the dense form is used (``inf`` if singular; ``nan`` if the dense form was
+        asked for and the basis not formed).
+    """
+
+    modal: bool
+    T: FloatArray
+    Gamma: FloatArray
+    F1: FloatArray
+    pairs: FloatArray
+    reals: FloatArray
+    Phi: FloatArray
+    condition: float
+
+    def initial_state(self, x0: FloatArray, u0: FloatArray) -> FloatArray:
+        """Return ``z[0]`` from the state ``x[0]`` and the input ``u[0]``."""
+        xi = x0 - self.F1 @ u0
+        return np.linalg.solve(self.T, xi) if self.modal else xi
+
+
+def recurrence_form(
+    discrete: DiscreteSystem,
+    eigenvalues: NDArray[np.complex128],
+    eigenvectors: NDArray[np.complex128],
+    *,
+    modal: bool | None = None,
+) -> Recurrence:
+    """Return the recurrence of ``discrete`` in real modal coordinates, or dense.
+
+    Parameters
+    ----------
+    discrete
+        The first-order-hold discretisation of ``x' = A x + B u``.
+    eigenvalues, eigenvectors
+        ``np.linalg.eig(A)`` of the continuous state matrix. They are better
+        determined than those of ``Phi = expm(A dt)``, whose eigenvalues crowd
+        near 1 for a small step: the modal recurrence built on them agrees with
+        the dense one 3 to 30 times more closely.
+    modal
+        ``None`` (default): modal unless its basis is ill-conditioned (notes);
+        ``True`` / ``False``: that form (``True`` raises ``LinAlgError`` if the
+        eigenvectors are singular).
+
+    Returns
+    -------
+    Recurrence
+
+    Notes
+    -----
+    Each complex pair ``lambda, conj(lambda)`` with eigenvector ``v`` spans a
+    plane (that of ``Re v, Im v``) which ``Phi`` maps into itself; ``T`` holds an
+    orthonormal basis of each such plane, then the real eigenvectors. In that
+    basis ``L = T^-1 Phi T`` is block diagonal up to rounding, and one step
+    costs 6 flops a complex pair instead of ``2 n`` a state. The
+    transformation's rounding errors grow with the condition number of ``T``,
+    which is unbounded near repeated or defective eigenvalues (critical
+    damping, rigid-body modes). The worst case is two nearly equal real
+    eigenvalues, whose modes nearly cancel: a single mass through critical
+    damping differed from the dense recurrence by about ``1e-16 cond(T)^2``
+    (5e-12 at ``cond(T) = 586``, 2e-9 at 5860). The dense ``Phi`` is therefore
+    used when ``cond(T) > MODAL_CONDITION_LIMIT`` (at most about 1e-10), or
+    when the dropped off-block part of ``L`` exceeds ``MODAL_RESIDUAL_LIMIT``
+    relative to ``L``.
+    """
+    n = discrete.Phi.shape[0]
+    Gamma = discrete.Phi @ discrete.F1 + discrete.F0
+
+    def dense(condition: float) -> Recurrence:
+        return Recurrence(
+            modal=False,
+            T=np.eye(n),
+            Gamma=Gamma,
+            F1=discrete.F1,
+            pairs=np.empty((0, 4)),
+            reals=np.empty(0),
+            Phi=discrete.Phi,
+            condition=condition,
+        )
+
+    if modal is False:
+        return dense(np.nan)
+    upper = np.flatnonzero(eigenvalues.imag > 0)
+    real = np.flatnonzero(eigenvalues.imag == 0)
+    # an orthonormal basis of each pair's plane (Gram-Schmidt, twice, all pairs at once): Re v
+    # and Im v themselves turn parallel as the pair nears a real double eigenvalue (critical
+    # damping), their plane does not
+    first, second = eigenvectors[:, upper].real, eigenvectors[:, upper].imag
+    first = first / np.linalg.norm(first, axis=0)
+    for _ in range(2):
+        second = second - first * np.sum(first * second, axis=0)
+    second = second / np.linalg.norm(second, axis=0)
+    T = np.empty((n, n))
+    T[:, 0 : 2 * upper.size : 2] = first
+    T[:, 1 : 2 * upper.size : 2] = second
+    T[:, 2 * upper.size :] = eigenvectors[:, real].real
+    condition = float(np.linalg.cond(T))
+    if modal is None and not condition <= MODAL_CONDITION_LIMIT:
+        return dense(condition)
+    L = np.linalg.solve(T, discrete.Phi @ T)
+    P = upper.size
+    # the 2 x 2 blocks, and what is left off the block diagonal once they and the reals are out
+    even, odd = np.arange(0, 2 * P, 2), np.arange(1, 2 * P, 2)
+    pairs = np.stack([L[even, even], L[even, odd], L[odd, even], L[odd, odd]], axis=1)
+    rest = L.copy()
+    rest[np.arange(n), np.arange(n)] = 0.0
+    rest[even, odd] = rest[odd, even] = 0.0
+    residual = np.max(np.abs(rest)) / np.max(np.abs(L))
+    if modal is None and not residual <= MODAL_RESIDUAL_LIMIT:
+        return dense(condition)
+    return Recurrence(
+        modal=True,
+        T=T,
+        Gamma=np.linalg.solve(T, Gamma),
+        F1=discrete.F1,
+        pairs=pairs.reshape(P, 4),
+        reals=np.diag(L)[2 * P :].copy(),
+        Phi=discrete.Phi,
+        condition=condition,
+    )

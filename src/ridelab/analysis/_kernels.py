@@ -1,11 +1,13 @@
-"""Compiled kernels (numba, cached on disk) for the time-stepping recurrence.
+"""Compiled kernels (numba, cached on disk) for the time-stepping recurrences.
 
-The recurrence ``x[k+1] = Phi x[k] + w[k]`` is inherently sequential; it is the
-only part of a linear simulation that is not a BLAS call, so it is the part
-compiled here. The batch kernel steps many variants at once in a chunk-major
-layout (``LANES`` variants side by side in the innermost, contiguous axis) so
-that each step vectorises across variants, and reduces the outputs to RMS and
-peak values on the fly.
+A linear simulation is two matrix products over all steps (the forcing from
+the road, and the outputs) around a recurrence ``z[k+1] = L z[k] + w[k]``
+that is inherently sequential. The products are BLAS calls; the recurrence is
+the part compiled here, in two forms: block-diagonal ``L`` (real modal
+coordinates, a few flops a state) and dense ``L`` (the fallback). The batch
+kernel steps many variants at once in a chunk-major layout (``LANES`` variants
+side by side in the innermost, contiguous axis) so that each step vectorises
+across variants, and reduces the outputs to RMS and peak values on the fly.
 """
 
 from __future__ import annotations
@@ -13,32 +15,90 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["LANES", "batch_kernel", "recurrence"]
+__all__ = ["LANES", "batch_kernel", "dense_recurrence", "modal_recurrence"]
 
 #: Variants stepped side by side in the batch kernel (a compile-time constant).
 LANES = 64
 
 
 @numba.njit(cache=True, nogil=True, fastmath=False)
-def recurrence(Phi, W, x0, X):  # pragma: no cover - compiled
-    """Fill ``X[k+1] = Phi @ X[k] + W[k]`` for ``k = 0 .. len(W) - 1``, ``X[0] = x0``.
+def _copy_inputs(U, Ud, start, count, n, Z):  # pragma: no cover - compiled
+    """Copy ``U[:, start + k]``, and ``Ud[:, start + k]`` if there is room, into ``Z[k, n:]``.
+
+    Done here rather than by a strided NumPy copy of each block: it is nearly free in
+    the loop that has just written the block's states.
+    """
+    m = U.shape[0]
+    rate = Z.shape[1] >= n + 2 * m
+    for k in range(count):
+        row = Z[k]
+        for j in range(m):
+            row[n + j] = U[j, start + k]
+        if rate:
+            for j in range(m):
+                row[n + m + j] = Ud[j, start + k]
+
+
+@numba.njit(cache=True, nogil=True, fastmath=False)
+def modal_recurrence(pairs, reals, W, U, Ud, start, Z):  # pragma: no cover - compiled
+    """Step one block of ``z[k+1] = L z[k] + W[k]``, ``L`` block diagonal, into ``[z, u, u']``.
+
+    ``L`` has ``P`` 2 x 2 blocks on its diagonal (one per complex pair of
+    eigenvalues, acting on the states ``2 i, 2 i + 1``), then ``R`` 1 x 1 blocks
+    (the real eigenvalues, acting on the last ``R`` states).
 
     Parameters
     ----------
-    Phi : (n, n) float64
-    W : (N - 1, n) float64
-    x0 : (n,) float64
-    X : (N, n) float64, written in place
+    pairs : (P, 4) float64
+        Each 2 x 2 block, row by row.
+    reals : (R,) float64
+        The 1 x 1 blocks.
+    W : (count, n) float64
+        Forcing of each step of the block, ``n = 2 P + R``.
+    U, Ud : (m, N) float64
+        The inputs and their rates; the block starts at step ``start``.
+    start : int
+    Z : (count + 1, n + m or n + 2 m) float64
+        ``Z[0, :n]`` is the state at the block's first step. Written: the states
+        of the next ``count`` steps (``Z[count, :n]`` is the next block's first),
+        and ``u`` (and ``u'`` if there are columns for it) beside the states of
+        the block's steps.
     """
-    n = x0.shape[0]
-    for i in range(n):
-        X[0, i] = x0[i]
-    for k in range(W.shape[0]):
+    n_pairs = pairs.shape[0]
+    base = 2 * n_pairs
+    count = W.shape[0]
+    for k in range(count):
+        z = Z[k]
+        w = W[k]
+        out = Z[k + 1]
+        for i in range(n_pairs):
+            a = z[2 * i]
+            b = z[2 * i + 1]
+            out[2 * i] = pairs[i, 0] * a + pairs[i, 1] * b + w[2 * i]
+            out[2 * i + 1] = pairs[i, 2] * a + pairs[i, 3] * b + w[2 * i + 1]
+        for i in range(reals.shape[0]):
+            out[base + i] = reals[i] * z[base + i] + w[base + i]
+    _copy_inputs(U, Ud, start, count, base + reals.shape[0], Z)
+
+
+@numba.njit(cache=True, nogil=True, fastmath=False)
+def dense_recurrence(Phi, W, U, Ud, start, Z):  # pragma: no cover - compiled
+    """Step one block of ``z[k+1] = Phi z[k] + W[k]``, ``Phi`` dense, into ``[z, u, u']``.
+
+    Parameters as :func:`modal_recurrence`, with ``Phi : (n, n) float64``.
+    """
+    n = Phi.shape[0]
+    count = W.shape[0]
+    for k in range(count):
+        z = Z[k]
+        w = W[k]
+        out = Z[k + 1]
         for i in range(n):
-            acc = W[k, i]
+            acc = w[i]
             for j in range(n):
-                acc += Phi[i, j] * X[k, j]
-            X[k + 1, i] = acc
+                acc += Phi[i, j] * z[j]
+            out[i] = acc
+    _copy_inputs(U, Ud, start, count, n, Z)
 
 
 @numba.njit(cache=True, nogil=True, parallel=True, fastmath=False)
@@ -52,7 +112,7 @@ def batch_kernel(Phi, F0, F1, Cy, Dy, Ey, x0, U, Ud, sumsq, peak, Y, store):  # 
     Cy : (c, p, n, LANES)
     Dy, Ey : (c, p, m, LANES)
     x0 : (c, n, LANES)
-    U, Ud : (N, m) shared input and its rate
+    U, Ud : (m, N) shared input and its rate
     sumsq, peak : (c, p, LANES), written: sum of y^2 and max |y|
     Y : (c, p, N, LANES) when ``store``, else any array (unused)
     store : bool
@@ -61,7 +121,7 @@ def batch_kernel(Phi, F0, F1, Cy, Dy, Ey, x0, U, Ud, sumsq, peak, Y, store):  # 
     n = Phi.shape[1]
     m = F0.shape[2]
     p = Cy.shape[1]
-    N = U.shape[0]
+    N = U.shape[1]
     for c in numba.prange(n_chunks):
         x = np.empty((n, LANES))
         xn = np.empty((n, LANES))
@@ -82,8 +142,8 @@ def batch_kernel(Phi, F0, F1, Cy, Dy, Ey, x0, U, Ud, sumsq, peak, Y, store):  # 
                     for v in range(LANES):
                         y[v] += Cy[c, o, j, v] * x[j, v]
                 for j in range(m):
-                    u = U[k, j]
-                    ud = Ud[k, j]
+                    u = U[j, k]
+                    ud = Ud[j, k]
                     for v in range(LANES):
                         y[v] += Dy[c, o, j, v] * u + Ey[c, o, j, v] * ud
                 for v in range(LANES):
@@ -104,8 +164,8 @@ def batch_kernel(Phi, F0, F1, Cy, Dy, Ey, x0, U, Ud, sumsq, peak, Y, store):  # 
                     for v in range(LANES):
                         xn[i, v] += Phi[c, i, j, v] * x[j, v]
                 for j in range(m):
-                    u0 = U[k, j]
-                    u1 = U[k + 1, j]
+                    u0 = U[j, k]
+                    u1 = U[j, k + 1]
                     for v in range(LANES):
                         xn[i, v] += F0[c, i, j, v] * u0 + F1[c, i, j, v] * u1
             for i in range(n):

@@ -1,11 +1,14 @@
 """Linear time simulation, exact for piecewise-linear road inputs.
 
 The model is put in its displacement-input form (see
-:mod:`ridelab.analysis._discrete`), discretised once with a first-order hold
-through the matrix exponential, and stepped by a compiled recurrence; the
-outputs are then one matrix product over all steps. The result equals
-``scipy.signal.lsim`` (``interp=True``) on the same system and input to
-rounding, at a fraction of the cost.
+:mod:`ridelab.analysis._discrete`) and discretised once with a first-order
+hold through the matrix exponential. The recurrence is stepped in real modal
+coordinates (2 x 2 blocks, a few flops a state and step) by a compiled kernel,
+or with the dense matrix when the modal basis is ill-conditioned. The road
+forcing and the outputs are matrix products, computed block by block of time
+steps while the block's states are in cache, straight into the returned array.
+The result equals ``scipy.signal.lsim`` (``interp=True``) on the same system
+and input to rounding, at a fraction of the cost.
 """
 
 from __future__ import annotations
@@ -22,11 +25,13 @@ from .._errors import ModelError, ParameterError
 from ..models._linear import LinearModel
 from ._discrete import (
     DisplacementInputSystem,
+    Recurrence,
     discretize_foh,
     displacement_input_form,
+    recurrence_form,
     stack_displacement_input_forms,
 )
-from ._kernels import LANES, batch_kernel, recurrence
+from ._kernels import LANES, batch_kernel, dense_recurrence, modal_recurrence
 
 __all__ = [
     "BatchResult",
@@ -45,8 +50,9 @@ FloatArray = NDArray[np.float64]
 #: The fewest samples per period of the fastest mode a simulation accepts.
 SAMPLES_PER_PERIOD = 10
 
-#: Steps per block when forming inputs and outputs (bounds the temporary memory).
-_BLOCK = 16384
+#: Time steps per block of the forcing, recurrence and output products: the block's forcing,
+#: states and outputs (1.2 MiB for the full car) stay in the L2 cache between the three.
+_BLOCK = 2048
 
 
 def time_grid(duration: float, dt: float) -> FloatArray:
@@ -70,11 +76,13 @@ def _uniform_step(time: FloatArray) -> float:
     time = np.asarray(time, dtype=float)
     if time.ndim != 1 or time.size < 2:
         raise ParameterError("time", "needs at least two samples")
+    # three passes over the grid (it can hold millions of samples): the steps, their extremes
     steps = np.diff(time)
-    dt = float(steps.mean())
-    if not (np.all(np.isfinite(time)) and dt > 0):
+    low, high = float(steps.min()), float(steps.max())
+    dt = float(time[-1] - time[0]) / steps.size
+    if not (np.isfinite(time[0]) and np.isfinite(low) and np.isfinite(high) and dt > 0):
         raise ParameterError("time", "must be finite and increasing")
-    if np.max(np.abs(steps - dt)) > 1e-9 * max(dt, abs(time[-1])):
+    if max(high - dt, dt - low) > 1e-9 * max(dt, abs(time[-1])):
         raise ParameterError("time", "samples must be uniformly spaced")
     return dt
 
@@ -244,26 +252,46 @@ def mode_initial_state(
     return amplitude * shape, np.zeros(model.n_dof)
 
 
+@dataclass(frozen=True, eq=False)
+class _Prepared:
+    """A model's displacement-input form, checked against the time grid and the road."""
+
+    system: DisplacementInputSystem
+    time: FloatArray
+    dt: float
+    #: ``r`` and ``r'`` at the tyres, ``(m, N)`` (the road's own arrays, or zeros).
+    elevation: FloatArray
+    rate: FloatArray
+    #: ``np.linalg.eig(system.A)``.
+    eigenvalues: NDArray[np.complex128]
+    eigenvectors: NDArray[np.complex128]
+
+
 def _prepare(
     model: LinearModel,
     time: ArrayLike,
     road: RoadInput | None,
     outputs: Sequence[str] | None,
-) -> tuple[DisplacementInputSystem, FloatArray, float, FloatArray, FloatArray]:
+) -> _Prepared:
     time = np.asarray(time, dtype=float)
     dt = _uniform_step(time)
     system = displacement_input_form(model, outputs)
-    _check_omega(float(np.max(np.abs(np.linalg.eigvals(system.A)))), dt)
+    # one eigendecomposition serves the time-step check and the modal recurrence
+    eigenvalues, eigenvectors = np.linalg.eig(system.A)
+    _check_omega(float(np.max(np.abs(eigenvalues))), dt)
     N, m = time.size, model.n_inputs
     if road is None:
-        U, Ud = np.zeros((N, m)), np.zeros((N, m))
+        elevation = np.zeros((m, N))
+        # read-only like a road's arrays: the compiled kernels then need one signature, not two
+        elevation.setflags(write=False)
+        rate = elevation
     else:
         if road.inputs != model.inputs:
             raise ModelError(f"road inputs {road.inputs} do not match the model's {model.inputs}")
         if road.time.shape != time.shape or np.max(np.abs(road.time - time)) > 1e-9 * dt:
             raise ModelError("the road input is sampled at other times than the simulation")
-        U, Ud = np.ascontiguousarray(road.elevation.T), np.ascontiguousarray(road.rate.T)
-    return system, time, dt, U, Ud
+        elevation, rate = road.elevation, road.rate
+    return _Prepared(system, time, dt, elevation, rate, eigenvalues, eigenvectors)
 
 
 def simulate(
@@ -329,37 +357,67 @@ def _simulate(
     qdot0: ArrayLike | None,
     outputs: Sequence[str] | None,
 ) -> SimulationResult:
-    system, time, dt, U, Ud = _prepare(model, time, road, outputs)
-    n, N = model.n_dof, time.size
+    prepared = _prepare(model, time, road, outputs)
+    system, U = prepared.system, prepared.elevation
+    n = model.n_dof
     q0 = np.zeros(n) if q0 is None else np.asarray(q0, dtype=float)
     qdot0 = np.zeros(n) if qdot0 is None else np.asarray(qdot0, dtype=float)
     if q0.shape != (n,) or qdot0.shape != (n,):
         raise ModelError(f"initial displacements and rates need shape ({n},)")
-    x0 = np.concatenate([q0, qdot0 - system.G @ U[0]])
-    discrete = discretize_foh(system.A, system.B, dt)
+    x0 = np.concatenate([q0, qdot0 - system.G @ U[:, 0]])
+    discrete = discretize_foh(system.A, system.B, prepared.dt)
+    form = recurrence_form(discrete, prepared.eigenvalues, prepared.eigenvectors)
+    # the r' term only where an output has it (accelerations and forces of road-side dampers)
+    rate = prepared.rate if road is not None and np.any(system.Ey) else None
+    Y = _step(system, form, x0, U, rate)
+    Y.setflags(write=False)
+    prepared.time.setflags(write=False)
+    return SimulationResult(prepared.time, Y, system.outputs, system.units)
 
-    # one array [x, r, r'] (r' only where an output needs it): the recurrence fills the
-    # states, and the outputs are a single matrix product
-    m = model.n_inputs
-    rate = bool(np.any(system.Ey))
-    Z = np.empty((N, 2 * n + m * (2 if rate else 1)))
-    Z[:, 2 * n : 2 * n + m] = U
-    if rate:
-        Z[:, 2 * n + m :] = Ud
-    W = np.empty((N - 1, 2 * n))
-    for start in range(0, N - 1, _BLOCK):
-        stop = min(start + _BLOCK, N - 1)
-        np.matmul(U[start:stop], discrete.F0.T, out=W[start:stop])
-        W[start:stop] += U[start + 1 : stop + 1] @ discrete.F1.T
-    recurrence(discrete.Phi, W, x0, Z[:, : 2 * n])
-    del W
-    G = np.hstack([system.Cy, system.Dy, system.Ey] if rate else [system.Cy, system.Dy])
-    Y = Z @ G.T
-    del Z
-    outputs_array = Y.T
-    outputs_array.setflags(write=False)
-    time.setflags(write=False)
-    return SimulationResult(time, outputs_array, system.outputs, system.units)
+
+def _step(
+    system: DisplacementInputSystem,
+    form: Recurrence,
+    x0: FloatArray,
+    U: FloatArray,
+    rate: FloatArray | None,
+) -> FloatArray:
+    """Return the outputs ``(p, N)`` (a view of a time-major array) from ``x[0] = x0``.
+
+    ``U`` ``(m, N)`` holds the inputs, and ``rate`` their rates ``r'``, or ``None``
+    if no output has an ``r'`` term. Block by block of time steps: the forcing
+    ``Gamma u`` (one product), the recurrence (compiled) into the block's rows of
+    ``[z, u, u']``, and the outputs ``[z, u, u'] [Cy T, Cy F1 + Dy, Ey]^T``
+    written into their rows of the result.
+    """
+    n, N = form.T.shape[0], U.shape[1]
+    G = np.hstack(
+        [system.Cy @ form.T, system.Cy @ form.F1 + system.Dy]
+        + ([system.Ey] if rate is not None else [])
+    )
+    # time-major: each block's outputs are one contiguous stretch of memory, so the pages of a
+    # fresh array are first touched (and zeroed by the kernel) just before they are written
+    Y = np.empty((N, G.shape[0]))
+    G_T = np.ascontiguousarray(G.T)
+    block = min(_BLOCK, N)
+    W = np.empty((block, n))
+    # one row more than a block: the recurrence leaves the next block's first state there
+    Z = np.empty((block + 1, G.shape[1]))
+    Z[0, :n] = form.initial_state(x0, U[:, 0])
+    Ud = U if rate is None else rate
+    Gamma_T = form.Gamma.T
+    for start in range(0, N, block):
+        stop = min(start + block, N)
+        count = stop - start
+        if start:
+            Z[0, :n] = Z[block, :n]
+        np.matmul(U[:, start:stop].T, Gamma_T, out=W[:count])
+        if form.modal:
+            modal_recurrence(form.pairs, form.reals, W[:count], U, Ud, start, Z[: count + 1])
+        else:
+            dense_recurrence(form.Phi, W[:count], U, Ud, start, Z[: count + 1])
+        np.matmul(Z[:count], G_T, out=Y[start:stop])
+    return Y.T
 
 
 @dataclass(frozen=True, eq=False)
@@ -442,7 +500,9 @@ def simulate_batch(
                 "every model of a batch needs the same coordinates, inputs and channels"
             )
     # the first model checks the time grid, the road and the labels
-    system, time_array, dt, U, Ud = _prepare(first, time, road, outputs)
+    prepared = _prepare(first, time, road, outputs)
+    system, time_array, dt = prepared.system, prepared.time, prepared.dt
+    U, Ud = prepared.elevation, prepared.rate
     stacked = stack_displacement_input_forms(models, system.outputs)
     _check_omega(float(np.max(np.abs(np.linalg.eigvals(stacked["A"])))), dt)
     Phi_all, F0_all, F1_all = _discretize_stack(stacked["A"], stacked["B"], dt)
@@ -450,7 +510,7 @@ def simulate_batch(
     q_init = (
         np.zeros((n_var, n)) if q0 is None else np.broadcast_to(np.asarray(q0, float), (n_var, n))
     )
-    x0 = np.concatenate([q_init, -(stacked["G"] @ U[0])], axis=1)
+    x0 = np.concatenate([q_init, -(stacked["G"] @ U[:, 0])], axis=1)
     n_chunks = -(-n_var // LANES)
     Phi = _chunked(Phi_all, n_chunks)
     F0 = _chunked(F0_all, n_chunks)

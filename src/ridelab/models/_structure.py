@@ -594,8 +594,8 @@ def lower(structure: Structure, *, name: str | None = None) -> LinearModel:
     LinearModel
         Channels: each coordinate's displacement, ``_velocity`` and
         ``_acceleration``; each road input; each connection's deflection and
-        force; each named point's ``.displacement``, ``.velocity`` and
-        ``.acceleration``.
+        force; and for a user-defined model (no template) each named point's
+        and each output's ``.displacement``, ``.velocity`` and ``.acceleration``.
 
     Raises
     ------
@@ -634,7 +634,8 @@ def lower(structure: Structure, *, name: str | None = None) -> LinearModel:
         channels += [deflection, force]
         if isinstance(c, Connection) and c.ground_force:
             channels.append(_relabelled(force, c.ground_force))
-    channels += _point_channels(structure)
+    if not structure.template:  # a template's channels are the documented contract
+        channels += _point_channels(structure)
     model = assemble(
         coordinates,
         structure.coordinate_units,
