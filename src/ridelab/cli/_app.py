@@ -19,6 +19,7 @@ from .._errors import RidelabError
 from .._units import SI_SYMBOL
 from ._identify import identify_command
 from ._report import report_command, reproduce_command
+from ._sweep import optimize_command, sweep_command
 
 app = typer.Typer(
     name="ridelab",
@@ -662,6 +663,8 @@ def comfort_command(
 
 
 app.command("identify")(identify_command)
+app.command("sweep")(sweep_command)
+app.command("optimize")(optimize_command)
 app.command("report")(report_command)
 app.command("reproduce")(reproduce_command)
 

@@ -1,0 +1,562 @@
+"""Design sweeps: chunks of designs evaluated vectorised, on Dask, written chunk by chunk.
+
+Evaluation
+    :func:`evaluate_chunk` evaluates one chunk of a spec's designs in one go: the
+    variants' matrices from one :class:`~ridelab.analysis._ride_batch.VariantFamily`
+    (built once per process and spec), one batched eigendecomposition for the modes and
+    the pole-residue forms, the frequency-domain ride metrics of every random-road
+    scenario and speed (:func:`~ridelab.analysis._ride_batch.evaluate_ride`), and the
+    time-domain peaks of every profile scenario (:func:`ridelab.simulate_batch`).
+
+Execution
+    :func:`run_sweep` submits one task per chunk to a Dask cluster (a
+    ``distributed.LocalCluster`` of worker processes by default, or an existing scheduler
+    by address) and collects them with ``as_completed``. A task carries its spec and its
+    designs by value, so that the scheduler can rerun it anywhere: when a worker dies,
+    Dask reschedules the tasks it held on the others.
+
+Results and exactly-once
+    The results are a Parquet dataset: a folder (``results.parquet``) of one file per
+    chunk, ``part-000000.parquet`` ..., each holding the design ids, parameters, metrics
+    and a ``feasible`` flag of its chunk, and in its metadata the spec's text, its digest
+    and the ridelab version. Only this process writes, and each part is written to a
+    temporary file and renamed into place: a part is there whole or not at all. A chunk
+    is written once, under a name fixed by its index, however many times a task ran; a
+    resumed sweep (``resume=True``, the same spec) skips the chunks whose parts exist.
+    ``pandas.read_parquet(folder)`` reads the whole table; :func:`read_results` also sorts
+    it by design id.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._errors import ParameterError, RidelabError
+from ._spec import SweepSpec, design_table, feasible, speed_label
+
+__all__ = [
+    "SweepInterruptedError",
+    "SweepSummary",
+    "evaluate_chunk",
+    "evaluate_designs",
+    "read_metadata",
+    "read_results",
+    "run_sweep",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: Seconds to wait for a scheduler named by address.
+CONNECT_TIMEOUT = 5.0
+_PART = "part-{:06d}.parquet"
+_METADATA_KEY = b"ridelab.sweep"
+
+
+class SweepInterruptedError(RidelabError):
+    """A sweep stopped by an interrupt (SIGINT); the chunks written so far are kept.
+
+    Attributes
+    ----------
+    written, total
+        Chunks in the results, and in the sweep.
+    out
+        The results folder.
+    """
+
+    def __init__(self, written: int, total: int, out: Path) -> None:
+        self.written, self.total, self.out = written, total, out
+        super().__init__(
+            f"interrupted: {written} of {total} chunks are in {out}; "
+            "run the same command with --resume to finish"
+        )
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    """What a sweep did.
+
+    Attributes
+    ----------
+    out
+        The results folder.
+    n_designs, n_chunks
+        Designs and chunks in the sweep.
+    skipped
+        Chunks already in the results (``resume``).
+    evaluated
+        Chunks evaluated by this run.
+    """
+
+    out: Path
+    n_designs: int
+    n_chunks: int
+    skipped: int
+    evaluated: int
+
+
+#: Families by spec digest, kept per process: a worker builds each once.
+_FAMILIES: dict[str, Any] = {}
+
+
+def _family(spec: SweepSpec) -> Any:
+    from ..analysis._ride_batch import VariantFamily
+
+    family = _FAMILIES.get(spec.digest)
+    if family is None:
+        if len(_FAMILIES) >= 4:
+            _FAMILIES.pop(next(iter(_FAMILIES)))
+        family = _FAMILIES[spec.digest] = VariantFamily.build(spec.base, spec.names, seat=spec.seat)
+    return family
+
+
+def evaluate_designs(spec: SweepSpec, values: FloatArray) -> dict[str, FloatArray]:
+    """Return every metric column of a spec for the designs ``values`` ``(V, P)`` [SI].
+
+    Returns
+    -------
+    dict
+        Column name (:func:`ridelab.design._spec.metric_columns`) to ``(V,)`` values.
+    """
+    from ..analysis._ride_batch import evaluate_ride, modal_metrics, pole_residue_batch
+
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    family = _family(spec)
+    stacked = family.stack(values)
+    forms = pole_residue_batch(stacked)
+    columns: dict[str, FloatArray] = {}
+    for scenario in spec.scenarios:
+        if scenario.kind == "random":
+            batch = evaluate_ride(
+                family,
+                values,
+                scenario.road.spectrum,
+                scenario.speeds,
+                travel=spec.travel,
+                weighting=spec.weighting,
+                tracks=scenario.road.tracks,
+                stacked=stacked,
+                forms=forms,
+            )
+            metrics = batch.columns()
+            for s, speed in enumerate(scenario.speeds):
+                for name, data in metrics.items():
+                    columns[f"{scenario.name}/{speed_label(speed)}/{name}"] = data[:, s]
+        else:
+            for speed in scenario.speeds:
+                for name, data in _peaks(spec, family, stacked, values, scenario, speed).items():
+                    columns[f"{scenario.name}/{speed_label(speed)}/{name}"] = data
+    if "modal" in spec.metrics:
+        for name, data in modal_metrics(forms, len(family.coordinates)).items():
+            columns[f"modal/{name}"] = data
+    return columns
+
+
+def _peaks(
+    spec: SweepSpec,
+    family: Any,
+    stacked: dict[str, FloatArray],
+    values: FloatArray,
+    scenario: Any,
+    speed: float,
+) -> dict[str, FloatArray]:
+    """Return the time-domain peaks of a profile scenario at one speed, ``(V,)`` each."""
+    from ..analysis._ride_batch import _static_tire_loads, ride_outputs
+    from ..analysis._simulate import simulate_batch, time_grid
+    from ..models._linear import make_channel
+    from ..models._templates import build_model
+    from ..roads._wheel_inputs import wheel_inputs
+
+    base = build_model(spec.base)
+    n, m = base.n_dof, base.n_inputs
+    units = [
+        base_ch.unit
+        for base_ch in (ride_outputs(base, spec.seat)[0].channel(o) for o in family.outputs)
+    ]
+    models = []
+    for v in range(values.shape[0]):
+        if family.affine:
+            channels = [
+                make_channel(
+                    label,
+                    unit,
+                    n,
+                    m,
+                    displacement=stacked["Dq"][v, i],
+                    velocity=stacked["Dv"][v, i],
+                    acceleration=stacked["Da"][v, i],
+                    road=stacked["Er"][v, i],
+                    road_rate=stacked["Erd"][v, i],
+                )
+                for i, (label, unit) in enumerate(zip(family.outputs, units, strict=True))
+            ]
+            models.append(
+                type(base)(
+                    name=base.name,
+                    template=base.template,
+                    coordinates=base.coordinates,
+                    coordinate_units=base.coordinate_units,
+                    inputs=base.inputs,
+                    M=stacked["M"][v],
+                    C=stacked["C"][v],
+                    K=stacked["K"][v],
+                    Kr=stacked["Kr"][v],
+                    Cr=stacked["Cr"][v],
+                    channels=tuple(channels),
+                    input_positions=base.input_positions,
+                )
+            )
+        else:
+            models.append(ride_outputs(family.model(values[v]), spec.seat)[0])
+    t = time_grid(scenario.duration, scenario.dt)
+    peak = np.empty((values.shape[0], len(family.outputs)))
+    # designs that put the tyres at different places see different inputs: group them
+    lags = np.round(stacked["lags"], 12)
+    for key in np.unique(lags, axis=0):
+        rows = np.flatnonzero(np.all(lags == key, axis=1))
+        road = wheel_inputs(models[rows[0]], scenario.road, speed, t)
+        result = simulate_batch([models[r] for r in rows], t, road, outputs=family.outputs)
+        peak[rows] = result.peak
+    c = len(family.corners)
+    static = _static_tire_loads(stacked)
+    data = {"peak_acceleration": peak[:, 0]}
+    for i, corner in enumerate(family.corners):
+        data[f"peak_suspension_deflection.{corner}"] = peak[:, 1 + i]
+    for i, corner in enumerate(family.corners):
+        data[f"peak_dynamic_tire_load_ratio.{corner}"] = peak[:, 1 + c + i] / static[:, i]
+    return data
+
+
+def evaluate_chunk(
+    spec: SweepSpec, ids: NDArray[np.int64], values: FloatArray
+) -> dict[str, NDArray[Any]]:
+    """Return the results of one chunk: ids, parameters, metrics and ``feasible``.
+
+    Parameters
+    ----------
+    spec
+        The sweep.
+    ids
+        Design ids ``(V,)``.
+    values
+        Their parameters ``(V, P)`` [SI].
+
+    Returns
+    -------
+    dict
+        Column name to ``(V,)`` array, in the results' column order: ``design_id``, the
+        parameters, the metrics (:func:`ridelab.design._spec.metric_columns`), ``feasible``.
+    """
+    data: dict[str, NDArray[Any]] = {"design_id": np.asarray(ids, dtype=np.int64)}
+    for j, name in enumerate(spec.names):
+        data[name] = np.ascontiguousarray(values[:, j])
+    data.update(evaluate_designs(spec, values))
+    data["feasible"] = feasible(data, spec.constraints)
+    return data
+
+
+def _metadata(spec: SweepSpec) -> dict[bytes, bytes]:
+    from .. import __version__
+
+    info = {
+        "ridelab_version": __version__,
+        "spec_digest": spec.digest,
+        "n_designs": spec.n_designs,
+        "chunk_size": spec.chunk_size,
+        "n_chunks": spec.n_chunks,
+        "parameters": list(spec.names),
+        "vehicle": spec.vehicle,
+    }
+    return {
+        _METADATA_KEY: json.dumps(info).encode(),
+        b"ridelab.spec": spec.text.encode(),
+        b"ridelab.version": __version__.encode(),
+    }
+
+
+def _write_part(
+    out: Path, chunk: int, columns: dict[str, NDArray[Any]], metadata: dict[bytes, bytes]
+) -> Path:
+    """Write one chunk's part atomically (temporary file, rename)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    table = pa.table(columns).replace_schema_metadata(metadata)
+    target = out / _PART.format(chunk)
+    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=out)
+    os.close(handle)
+    try:
+        # No fsync: it costs the writing process about 20 ms of CPU a part here, taken from
+        # the workers. The rename alone makes a part whole or absent for any end of this
+        # process (SIGINT, SIGKILL); after an OS crash a part may be torn, which resume
+        # detects (no Parquet footer) and evaluates again.
+        pq.write_table(table, temporary)
+        os.replace(temporary, target)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return target
+
+
+def _written(out: Path, spec: SweepSpec) -> set[int]:
+    """Return the chunks whose parts are in ``out``, checking they belong to ``spec``."""
+    import pyarrow.parquet as pq
+
+    done = set()
+    for part in sorted(out.glob("part-*.parquet")):
+        try:
+            metadata = pq.read_schema(part).metadata or {}
+        except (OSError, ValueError):  # torn by an OS crash (no footer): evaluate it again
+            part.unlink()
+            continue
+        try:
+            chunk = int(part.stem.removeprefix("part-"))
+            info = json.loads(metadata[_METADATA_KEY])
+        except (ValueError, KeyError):
+            raise ParameterError(
+                "out", f"{str(out)!r}: {part.name} is not a part of a ridelab sweep"
+            ) from None
+        if info.get("spec_digest") != spec.digest:
+            raise ParameterError(
+                "out",
+                f"{str(out)!r} holds a sweep of another spec; resume needs the same spec file "
+                "(or choose another --out)",
+            )
+        done.add(chunk)
+    return done
+
+
+def _prepare_out(out: Path, spec: SweepSpec, resume: bool) -> tuple[set[int], bool]:
+    """Check the results folder; return the chunks done and whether the folder is new."""
+    if out.suffix.lower() != ".parquet":
+        raise ParameterError("out", f"{str(out)!r}: expected a .parquet results folder")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.is_dir():
+        raise ParameterError("out", f"{str(out)!r}: the folder {str(parent)!r} does not exist")
+    if out.exists() and not out.is_dir():
+        raise ParameterError("out", f"{str(out)!r} is a file, not a sweep's results folder")
+    if not out.exists():
+        return set(), True
+    if not resume:
+        raise ParameterError(
+            "out", f"{str(out)!r} exists; pass --resume to continue it, or choose another path"
+        )
+    for stale in out.glob(".part-*.tmp"):  # left by a killed process mid-write
+        stale.unlink(missing_ok=True)
+    return _written(out, spec), False
+
+
+def _connect(scheduler: str | None, workers: int | None, timeout: float) -> tuple[Any, Any]:
+    """Return a ``distributed.Client`` and the ``LocalCluster`` it owns (None for an address)."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        if workers is not None:
+            raise ParameterError("workers", "only for a local cluster, not with --scheduler")
+        try:
+            return Client(scheduler, timeout=f"{timeout}s"), None
+        except (OSError, TimeoutError, ValueError) as exc:
+            reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise ParameterError(
+                "scheduler", f"cannot reach {scheduler!r} within {timeout:g} s ({reason})"
+            ) from None
+    if workers is not None and workers < 1:
+        raise ParameterError("workers", f"{workers}: expected at least 1 worker process")
+    cluster = LocalCluster(
+        n_workers=workers or os.cpu_count() or 1,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    )
+    return Client(cluster), cluster
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out: str | Path,
+    *,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    connect_timeout: float = CONNECT_TIMEOUT,
+    on_chunk: Callable[[int], None] | None = None,
+) -> SweepSummary:
+    """Evaluate every design of a spec on Dask, writing the results chunk by chunk.
+
+    Parameters
+    ----------
+    spec
+        The sweep.
+    out
+        The results folder, ``*.parquet`` (module notes).
+    scheduler
+        A Dask scheduler's address (``tcp://host:port``); a ``LocalCluster`` if None;
+        ``"synchronous"`` to evaluate in this process without Dask.
+    workers
+        Worker processes of the local cluster (one thread each); the CPU count if None.
+    resume
+        Continue the sweep already in ``out`` (the same spec): skip its chunks.
+    progress
+        Show a progress bar on stderr.
+    connect_timeout
+        Seconds to wait for ``scheduler``.
+    on_chunk
+        Called with each chunk's index once its part is written.
+
+    Returns
+    -------
+    SweepSummary
+
+    Raises
+    ------
+    ParameterError
+        For a results folder that exists (without ``resume``) or holds another spec's
+        sweep, or a scheduler that cannot be reached; nothing is written then.
+    SweepInterruptedError
+        On SIGINT (``KeyboardInterrupt``), after cancelling the tasks; every chunk
+        written so far is whole.
+    """
+    out = Path(out)
+    done, fresh = _prepare_out(out, spec, resume)
+    todo = [k for k in range(spec.n_chunks) if k not in done]
+    client = cluster = None
+    if todo and scheduler != "synchronous":
+        client, cluster = _connect(scheduler, workers, connect_timeout)
+    elif scheduler == "synchronous" and workers is not None:
+        raise ParameterError("workers", "only for a local cluster, not with synchronous")
+    designs = design_table(spec)
+    metadata = _metadata(spec)
+    written = len(done)
+    futures: list[Any] = []
+    bar = _progress(progress, spec.n_chunks, written)
+    try:
+        out.mkdir(exist_ok=True)
+        if client is None:
+            results: Any = (
+                (k, evaluate_chunk(spec, spec.chunk_ids(k), designs[spec.chunk_ids(k)]))
+                for k in todo
+            )
+        else:
+            from distributed import as_completed
+
+            index = {}
+            for k in todo:
+                ids = spec.chunk_ids(k)
+                future = client.submit(
+                    evaluate_chunk,
+                    spec,
+                    ids,
+                    designs[ids],
+                    key=f"ridelab-sweep-{spec.digest[:12]}-{k}",
+                    pure=False,
+                )
+                index[future.key] = k
+                futures.append(future)
+            results = ((index[f.key], _result(f, index[f.key])) for f in as_completed(futures))
+        for k, frame in results:
+            _write_part(out, k, frame, metadata)
+            written += 1
+            if bar is not None:
+                bar.update(bar.task_ids[0], completed=written)
+            if on_chunk is not None:
+                on_chunk(k)
+    except KeyboardInterrupt:
+        raise SweepInterruptedError(written, spec.n_chunks, out) from None
+    except BaseException:
+        if fresh and written == 0 and out.is_dir() and not any(out.iterdir()):
+            out.rmdir()  # nothing was written: leave nothing behind
+        raise
+    finally:
+        if bar is not None:
+            bar.stop()
+        if client is not None:
+            if futures:
+                client.cancel(futures)
+            client.close()
+        if cluster is not None:
+            cluster.close()
+    return SweepSummary(out, spec.n_designs, spec.n_chunks, len(done), len(todo))
+
+
+def _result(future: Any, chunk: int) -> Any:
+    """Return a task's result; a task whose workers kept dying is a one-line error."""
+    from distributed import KilledWorker
+
+    try:
+        return future.result()
+    except KilledWorker:
+        raise RidelabError(
+            f"chunk {chunk}: the workers running it died {_ALLOWED_FAILURES} times or more "
+            "(out of memory?); the chunks written so far are kept, --resume continues"
+        ) from None
+
+
+#: Dask's ``distributed.scheduler.allowed-failures`` default, for the message above.
+_ALLOWED_FAILURES = 3
+
+
+def _progress(enabled: bool, total: int, completed: int) -> Any:
+    if not enabled:
+        return None
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    bar = Progress(
+        "chunks",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=Console(stderr=True),
+    )
+    bar.add_task("sweep", total=total, completed=completed)
+    bar.start()
+    return bar
+
+
+def read_results(out: str | Path) -> Any:
+    """Return a sweep's results as one table sorted by design id.
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
+    import pandas as pd
+
+    out = Path(out)
+    if not out.is_dir() or not any(out.glob("part-*.parquet")):
+        raise ParameterError("results", f"{str(out)!r}: no sweep results there")
+    frame = pd.read_parquet(out)
+    return frame.sort_values("design_id", kind="stable").reset_index(drop=True)
+
+
+def read_metadata(out: str | Path) -> dict[str, Any]:
+    """Return a sweep's metadata: the spec text, its digest, the ridelab version, the sizes.
+
+    Returns
+    -------
+    dict
+        ``spec``, ``ridelab_version``, ``spec_digest``, ``n_designs``, ``chunk_size``,
+        ``n_chunks``, ``parameters``, ``vehicle``, and ``chunks_written``.
+    """
+    import pyarrow.parquet as pq
+
+    out = Path(out)
+    parts = sorted(out.glob("part-*.parquet"))
+    if not parts:
+        raise ParameterError("results", f"{str(out)!r}: no sweep results there")
+    metadata = pq.read_schema(parts[0]).metadata or {}
+    info = json.loads(metadata[_METADATA_KEY])
+    info["spec"] = metadata[b"ridelab.spec"].decode()
+    info["chunks_written"] = len(parts)
+    return info
