@@ -467,3 +467,21 @@ def test_resume_evaluates_a_torn_part_again(tmp_path):
     summary = run_sweep(spec, out, scheduler="synchronous", progress=False, resume=True)
     assert (summary.skipped, summary.evaluated) == (3, 1)
     assert read_results(out).equals(whole)
+
+
+def test_batch_slope_from_a_tiny_base_value():
+    # a base value of 5e-324 N m/rad once made the finite-difference step denormal, and the
+    # slope of the affine family pure rounding (21 % off on the tyre loads)
+    axle = dict(
+        spring_rate=1e4, damping=200.0, distance_to_cg=1.0, unsprung_mass=20.0, tire_rate=1e5
+    )
+    car = Vehicle(
+        "full-car",
+        Body(mass=300.0, pitch_inertia=300.0, roll_inertia=75.0),
+        front=Corner(**axle, track_width=1.5),
+        rear=Corner(**axle, track_width=1.5, anti_roll_rate=5e-324),
+    )
+    parameters = {"front.damping": [800.0, 2500.0], "rear.anti_roll_rate": [0.0, 2e4]}
+    spectrum = class_spectrum("C")
+    batch = ride_metrics_batch(car, parameters, spectrum, [15.0], tracks="independent")
+    assert _compare(batch, car, parameters, spectrum, [15.0], tracks="independent") < 1e-9

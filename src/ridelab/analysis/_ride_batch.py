@@ -217,7 +217,9 @@ class VariantFamily:
         if affine and names:
             columns = []
             for name, value in zip(names, base_values, strict=True):
-                step = value if value != 0 else 1.0
+                # the family is affine, so any step is exact up to rounding: the value's own
+                # size, but never a tiny one (a denormal step turns rounding into the slope)
+                step = max(abs(value), 1.0)
                 shifted = _select(*_built(base, {name: value + step}, seat)[:2], outputs)
                 columns.append({k: (shifted[k] - origin[k]) / step for k in _ARRAYS})
             slopes = {k: np.stack([c[k] for c in columns]) for k in _ARRAYS}
