@@ -370,15 +370,19 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="1e4 designs instead of 1e5")
     parser.add_argument("--sections", default="0123", help="which sections to run")
     parser.add_argument("--json", help="also write the raw numbers here")
+    parser.add_argument(
+        "--chunk", type=int, default=2500, help="designs per chunk (sections 1 and 2)"
+    )
     args = parser.parse_args()
     count = 10_000 if args.quick else 100_000
     rows: list[dict] = []
     if "0" in args.sections:
         one_process(rows)
     if "1" in args.sections:
-        target_1(rows, count, 2500)
+        target_1(rows, count, args.chunk)
     if "2" in args.sections:
-        target_2(rows, count // 2, max(count // 40, 100), rounds=1 if args.quick else 3)
+        chunk = args.chunk if not args.quick else max(count // 40, 100)
+        target_2(rows, count // 2, chunk, rounds=1 if args.quick else 3)
     if "3" in args.sections:
         machine_scaling(rows, rounds=1 if args.quick else 3)
     print(report(rows))
