@@ -377,10 +377,11 @@ class Structure:
 
     def track(self, bar: AntiRollBar) -> float:
         """Lateral distance [m] between the upper points of an anti-roll bar's two connections."""
-        left, right = (self._connection(name) for name in (bar.left, bar.right))
+        left, right = (self.connection(name) for name in (bar.left, bar.right))
         return _used(self.point(left.upper)[1].y) - _used(self.point(right.upper)[1].y)
 
-    def _connection(self, name: str) -> Connection:
+    def connection(self, name: str) -> Connection:
+        """Return the connection (not an anti-roll bar) called ``name``."""
         found = next(c for c in self.connections if c.name == name)
         assert isinstance(found, Connection)
         return found
@@ -617,9 +618,9 @@ def lower(structure: Structure, *, name: str | None = None) -> LinearModel:
             a[coordinates.index(f"{body.name}.{coordinate}")] = 1.0
             inertias.append(Inertia(f"{body.name}.{what}", inertia.used, a, kind))
     channels = _coordinate_channels(structure)
-    for r in structure.inputs:
+    for j, r in enumerate(structure.inputs):
         e = np.zeros(m)
-        e[[i.name for i in structure.inputs].index(r.name)] = 1.0
+        e[j] = 1.0
         channels.append(
             make_channel(
                 r.name, "m", n, m, road=e, description="road elevation under the tyre, up positive"

@@ -42,15 +42,13 @@ from ._vehicle import FIELD_UNITS, Vehicle
 __all__ = ["body_point_channels", "build_model", "template_structure"]
 
 
-def _quantity(vehicle: Vehicle, name: str, symbol: str, factor: float = 1.0) -> Quantity:
-    """Return the vehicle parameter ``name`` (``"front.spring_rate"``) as a Quantity."""
-    return Quantity(
-        name, vehicle.parameters()[name], symbol, FIELD_UNITS[name.split(".")[1]][0], factor
-    )
+def _quantity(values: dict[str, float], name: str, symbol: str, factor: float = 1.0) -> Quantity:
+    """Return the parameter ``name`` (``"front.spring_rate"``) of ``values`` as a Quantity."""
+    return Quantity(name, values[name], symbol, FIELD_UNITS[name.split(".")[1]][0], factor)
 
 
 def _axle(
-    vehicle: Vehicle,
+    values: dict[str, float],
     corner: str,
     params: str,
     symbols: tuple[str, str, str, str],
@@ -60,9 +58,10 @@ def _axle(
 ) -> list[Connection]:
     """Return the suspension (and tyre, with a wheel) of ``corner``, parameters of ``params``.
 
-    ``symbols`` names the spring rate, damping, tyre rate and tyre damping.
+    ``values`` are the vehicle's parameters; ``symbols`` names the spring rate, damping,
+    tyre rate and tyre damping.
     """
-    q = functools.partial(_quantity, vehicle)
+    q = functools.partial(_quantity, values)
     k, c, kt, ct = symbols
     parts = [
         Connection(
@@ -77,7 +76,7 @@ def _axle(
         )
     ]
     if wheel is not None:
-        tire_damping = vehicle.parameters().get(f"{params}.tire_damping", 0.0)
+        tire_damping = values.get(f"{params}.tire_damping", 0.0)
         parts.append(
             Connection(
                 f"{corner}.tire",
@@ -94,6 +93,7 @@ def _axle(
 
 def _on_axles(
     vehicle: Vehicle,
+    values: dict[str, float],
     points: list[Point],
     wheels: list[RigidBody],
     inputs: list[RoadPoint],
@@ -102,7 +102,7 @@ def _on_axles(
     input_symbols: dict[str, str],
 ) -> Structure:
     """Return the structure of a body (bounce, pitch and, in the full car, roll) on its axles."""
-    q = functools.partial(_quantity, vehicle)
+    q = functools.partial(_quantity, values)
     roll = vehicle.body.roll_inertia is not None
     body = RigidBody(
         "body",
@@ -125,7 +125,8 @@ def _on_axles(
 
 def _pitch_plane(vehicle: Vehicle, *, wheels: bool) -> Structure:
     """Return the bounce-pitch (``wheels=False``) or half car: a body on two axles."""
-    q = functools.partial(_quantity, vehicle)
+    values = vehicle.parameters()
+    q = functools.partial(_quantity, values)
     points, bodies, inputs, connections = [], [], [], []
     coordinate_symbols = {"body.bounce": "z", "body.pitch": "theta"}
     input_symbols = {}
@@ -139,7 +140,7 @@ def _pitch_plane(vehicle: Vehicle, *, wheels: bool) -> Structure:
             bodies.append(RigidBody(axle, ("hop",), mass=q(f"{axle}.unsprung_mass", f"m_u{s}")))
             coordinate_symbols[f"{axle}.hop"] = f"z_u{s}"
         connections += _axle(
-            vehicle,
+            values,
             axle,
             axle,
             (f"k_{s}", f"c_{s}", f"k_t{s}", f"c_t{s}"),
@@ -147,7 +148,7 @@ def _pitch_plane(vehicle: Vehicle, *, wheels: bool) -> Structure:
             wheel=axle if wheels else None,
         )
     return _on_axles(
-        vehicle, points, bodies, inputs, connections, coordinate_symbols, input_symbols
+        vehicle, values, points, bodies, inputs, connections, coordinate_symbols, input_symbols
     )
 
 
@@ -174,7 +175,8 @@ def quarter_car(vehicle: Vehicle) -> Structure:
     Equations: ``m_s z_s'' = k_s (z_u - z_s) + c_s (z_u' - z_s')`` and
     ``m_u z_u'' = -k_s (z_u - z_s) - c_s (z_u' - z_s') + k_t (r - z_u) + c_t (r' - z_u')``.
     """
-    q = functools.partial(_quantity, vehicle)
+    values = vehicle.parameters()
+    q = functools.partial(_quantity, values)
     return Structure(
         vehicle.name,
         vehicle.template,
@@ -185,7 +187,7 @@ def quarter_car(vehicle: Vehicle) -> Structure:
         (RoadPoint("wheel.road"),),
         tuple(
             _axle(
-                vehicle,
+                values,
                 "wheel",
                 "wheel",
                 ("k_s", "c_s", "k_t", "c_t"),
@@ -265,7 +267,8 @@ def full_car(vehicle: Vehicle) -> Structure:
     body and the axle, ``phi - (z_left - z_right) / t``. The corner at
     ``(x, y)`` moves ``z - x theta + y phi`` with ``y = +t/2`` on the left.
     """
-    q = functools.partial(_quantity, vehicle)
+    values = vehicle.parameters()
+    q = functools.partial(_quantity, values)
     points, bodies, inputs, connections = [], [], [], []
     coordinate_symbols = {"body.bounce": "z", "body.pitch": "theta", "body.roll": "phi"}
     input_symbols = {}
@@ -281,14 +284,14 @@ def full_car(vehicle: Vehicle) -> Structure:
             coordinate_symbols[f"{name}.hop"] = f"z_u{tag}"
             input_symbols[f"{name}.road"] = f"r_{tag}"
             connections += _axle(
-                vehicle,
+                values,
                 name,
                 axle,
                 (f"k_{s}", f"c_{s}", f"k_t{s}", f"c_t{s}"),
                 body_point=f"body.{name}",
                 wheel=name,
             )
-        if vehicle.parameters()[f"{axle}.anti_roll_rate"] > 0:
+        if values[f"{axle}.anti_roll_rate"] > 0:
             connections.append(
                 AntiRollBar(
                     f"{axle}.anti_roll_bar",
@@ -298,7 +301,7 @@ def full_car(vehicle: Vehicle) -> Structure:
                 )
             )
     return _on_axles(
-        vehicle, points, bodies, inputs, connections, coordinate_symbols, input_symbols
+        vehicle, values, points, bodies, inputs, connections, coordinate_symbols, input_symbols
     )
 
 

@@ -343,7 +343,7 @@ def _derive_skeleton(structure: Structure) -> _Skeleton:
             deflections[c.name] = delta
             damping = c.damping
         else:
-            left, right = (structure._connection(name) for name in (c.left, c.right))
+            left, right = (structure.connection(name) for name in (c.left, c.right))
             track = _symbol(structure.point(left.upper)[1].y) - _symbol(
                 structure.point(right.upper)[1].y
             )
