@@ -135,22 +135,54 @@ def stack_displacement_input_forms(
         ).reshape(len(models), len(outputs), -1)
         for name in ("displacement", "velocity", "acceleration", "road", "road_rate")
     }
-    n = M.shape[1]
+    return stacked_realisation(
+        M,
+        C,
+        K,
+        Kr,
+        Cr,
+        rows["displacement"],
+        rows["velocity"],
+        rows["acceleration"],
+        rows["road"],
+        rows["road_rate"],
+    )
+
+
+def stacked_realisation(
+    M: FloatArray,
+    C: FloatArray,
+    K: FloatArray,
+    Kr: FloatArray,
+    Cr: FloatArray,
+    Dq: FloatArray,
+    Dv: FloatArray,
+    Da: FloatArray,
+    Er: FloatArray,
+    Erd: FloatArray,
+) -> dict[str, FloatArray]:
+    """Return the displacement-input matrices (module notes) of stacked linear forms.
+
+    ``M, C, K`` are ``(V, n, n)``, ``Kr, Cr`` ``(V, n, m)``; the output rows on ``q, q',
+    q'', r, r'`` are ``Dq, Dv, Da`` ``(V, p, n)`` and ``Er, Erd`` ``(V, p, m)``.
+
+    Returns
+    -------
+    dict
+        ``A, B, Cy, Dy, Ey, G``, each ``(V, ...)``.
+    """
+    V, n, _ = M.shape
     Minv = np.linalg.inv(M)
     Minv_K, Minv_C = Minv @ K, Minv @ C
     G = Minv @ Cr
     H = Minv @ (Kr - C @ G)
-    V = len(models)
     A = np.zeros((V, 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
     A[:, n:, :n] = -Minv_K
     A[:, n:, n:] = -Minv_C
-    Da = rows["acceleration"]
-    Cy = np.concatenate(
-        [rows["displacement"] - Da @ Minv_K, rows["velocity"] - Da @ Minv_C], axis=2
-    )
-    Dy = rows["road"] + rows["velocity"] @ G + Da @ H
-    Ey = rows["road_rate"] + Da @ G
+    Cy = np.concatenate([Dq - Da @ Minv_K, Dv - Da @ Minv_C], axis=2)
+    Dy = Er + Dv @ G + Da @ H
+    Ey = Erd + Da @ G
     return {"A": A, "B": np.concatenate([G, H], axis=1), "Cy": Cy, "Dy": Dy, "Ey": Ey, "G": G}
 
 

@@ -208,6 +208,19 @@ class ProgressiveSpring:
 Nonlinearity = TireLiftOff | BumpStop | AsymmetricDamper | PiecewiseDamper | ProgressiveSpring
 
 
+def gravity_loads(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
+    """Return the generalised gravity forces [N, N·m] on the coordinates, ``(n_dof,)``.
+
+    Gravity acts on every :class:`~ridelab.Inertia` of kind ``"mass"`` along its
+    velocity map (its vertical motion), downwards.
+    """
+    f_gravity = np.zeros(model.n_dof)
+    for inertia in model.inertias:
+        if inertia.kind == "mass":
+            f_gravity -= gravity * inertia.value * inertia.velocity_map
+    return f_gravity
+
+
 def static_forces(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
     """Return each element's static force [N] under gravity (compression positive).
 
@@ -220,10 +233,7 @@ def static_forces(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
     ndarray
         ``(n_elements,)``, in the order of ``model.elements``.
     """
-    f_gravity = np.zeros(model.n_dof)
-    for inertia in model.inertias:
-        if inertia.kind == "mass":
-            f_gravity -= gravity * inertia.value * inertia.velocity_map
+    f_gravity = gravity_loads(model, gravity)
     try:
         q_static = np.linalg.solve(model.K, f_gravity)
     except np.linalg.LinAlgError:

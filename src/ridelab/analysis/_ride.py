@@ -571,29 +571,43 @@ _SETUPS: weakref.WeakKeyDictionary[LinearModel, dict[Any, _RideSetup]] = weakref
 _SETUPS_PER_MODEL = 8
 
 
+def ride_outputs(
+    model: LinearModel, seat: tuple[float, float] | None
+) -> tuple[LinearModel, tuple[str, ...]]:
+    """Return the model with its seat channels and the ride outputs, in :func:`_metrics` order.
+
+    The outputs: the seat (or centre-of-mass) acceleration, then each corner's suspension
+    deflection, then each corner's tyre force.
+    """
+    from ..models._templates import body_point_channels
+
+    if seat is None:
+        with_seat, point = model, "body.bounce_acceleration"
+    else:
+        with_seat, point = body_point_channels(model, "seat", *seat), "seat.acceleration"
+    corners = [label.removesuffix(".road") for label in model.inputs]
+    outputs = (
+        point,
+        *(f"{c}.suspension_deflection" for c in corners),
+        *(f"{c}.tire_force" for c in corners),
+    )
+    return with_seat, outputs
+
+
 def _ride_setup(model: LinearModel, seat: tuple[float, float] | None) -> _RideSetup:
     """Return the ride channels and static tyre loads of ``model`` with ``seat``, kept per model.
 
     Kept because a seat makes a new model each time, which would defeat the pole-residue
     forms kept for it (:func:`ridelab.analysis._frequency.pole_residue_form`).
     """
-    from ..models._templates import body_point_channels
     from ._nonlinear import static_forces
 
     key = None if seat is None else tuple(float(v) for v in seat)
     setups = _SETUPS.get(model)
     if setups is not None and key in setups:
         return setups[key]
-    if seat is None:
-        with_seat, point = model, "body.bounce_acceleration"
-    else:
-        with_seat, point = body_point_channels(model, "seat", *seat), "seat.acceleration"
+    with_seat, outputs = ride_outputs(model, seat)
     corners = tuple(label.removesuffix(".road") for label in model.inputs)
-    outputs = (
-        point,
-        *(f"{c}.suspension_deflection" for c in corners),
-        *(f"{c}.tire_force" for c in corners),
-    )
     statics = dict(zip([e.label for e in model.elements], static_forces(model), strict=True))
     loads = np.array([statics[with_seat.channel(f"{c}.tire_force").element] for c in corners])
     loads.setflags(write=False)

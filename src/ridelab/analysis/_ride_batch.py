@@ -35,7 +35,6 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
 
 import numba
 import numpy as np
@@ -45,15 +44,21 @@ from .._errors import ModelError, ParameterError
 from ..models._linear import LinearModel
 from ..models._structure import Structure
 from ..models._vehicle import Vehicle
+from ..roads._wheel_inputs import input_lags
 from ..standards.iso_8608 import N0, RoughnessSpectrum
+from ._discrete import _blas_controller, stacked_realisation
 from ._frequency import EIGENVECTOR_CONDITION_LIMIT
 from ._ride import (
-    GAUSS_POINTS,
-    GRADING,
+    _GAUSS_NODES,
+    _GAUSS_WEIGHTS,
+    _GRADED_STEPS,
+    _LEVELS,
+    _LOG_GRADING,
     MAX_PANEL_LOG,
     MAX_PANEL_PHASE,
     UNDAMPED_RATIO,
     quadrature_grid,
+    ride_outputs,
 )
 
 __all__ = ["RideMetricsBatch", "VariantFamily", "quadrature_grids", "ride_metrics_batch"]
@@ -77,26 +82,16 @@ LINEAR_FIELDS = frozenset(
 )
 #: Units of a user model's quantities that enter the linear form linearly.
 LINEAR_UNITS = frozenset({"kg", "kg*m^2", "N/m", "N*s/m", "N*m/rad", "N*m*s/rad"})
-_GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(GAUSS_POINTS)
-#: Grading levels of :func:`quadrature_grid`, enough for a damping ratio of UNDAMPED_RATIO
-#: over any band; the first variant's grid is checked against the scalar rule anyway.
-_LEVELS = 40
-_STEPS = GRADING ** np.arange(_LEVELS)
-_GRADED_STEPS = np.concatenate([[0.0], np.stack([_STEPS, -_STEPS], axis=1).ravel()])
-_LOG_GRADING = float(np.log(GRADING))
 #: The stacked arrays that are affine in the linear parameters.
 _ARRAYS = ("M", "C", "K", "Kr", "Cr", "Dq", "Dv", "Da", "Er", "Erd", "gravity", "tire_k", "tire_a")
 
 
 def _select(model: LinearModel, with_seat: LinearModel, outputs: Sequence[str]) -> dict:
     """Return the arrays of one built model that the ride metrics need (module notes)."""
-    from ._nonlinear import GRAVITY
+    from ._nonlinear import gravity_loads
 
     chosen = [with_seat.channel(o) for o in outputs]
-    gravity = np.zeros(model.n_dof)
-    for inertia in model.inertias:
-        if inertia.kind == "mass":
-            gravity -= GRAVITY * inertia.value * inertia.velocity_map
+    gravity = gravity_loads(model)
     elements = {e.label: e for e in model.elements}
     corners = [label.removesuffix(".road") for label in model.inputs]
     tires = []
@@ -119,15 +114,9 @@ def _select(model: LinearModel, with_seat: LinearModel, outputs: Sequence[str]) 
         "gravity": gravity,
         "tire_k": np.array([e.stiffness for e in tires]),
         "tire_a": np.array([e.coordinate_map for e in tires]),
-        "lags": _lags(model),
+        "lags": input_lags(model),
         "y": np.array([position[1] for position in model.input_positions]),
     }
-
-
-def _lags(model: LinearModel) -> FloatArray:
-    from ..roads._wheel_inputs import input_lags
-
-    return input_lags(model)
 
 
 @dataclass(frozen=True, eq=False)
@@ -297,27 +286,6 @@ def _built(
     return model, with_seat, outputs
 
 
-def ride_outputs(
-    model: LinearModel, seat: tuple[float, float] | None
-) -> tuple[LinearModel, list[str]]:
-    """Return the model with its seat channels and the ride outputs of :func:`ridelab.ride_metrics`.
-
-    The outputs: the seat (or centre-of-mass) acceleration, then each corner's suspension
-    deflection, then each corner's tyre force.
-    """
-    from ..models._templates import body_point_channels
-
-    if seat is None:
-        with_seat, point = model, "body.bounce_acceleration"
-    else:
-        with_seat, point = body_point_channels(model, "seat", *seat), "seat.acceleration"
-    corners = [label.removesuffix(".road") for label in model.inputs]
-    outputs = [point]
-    outputs += [f"{c}.suspension_deflection" for c in corners]
-    outputs += [f"{c}.tire_force" for c in corners]
-    return with_seat, outputs
-
-
 @lru_cache(maxsize=16)
 def _weighting(name: str) -> tuple[tuple[FloatArray, ...], tuple[FloatArray, ...], ComplexArray]:
     """Return the even and odd parts of an ISO 2631-1 weighting's ``W(s)`` and its poles [rad/s].
@@ -339,7 +307,7 @@ def _weighting(name: str) -> tuple[tuple[FloatArray, ...], tuple[FloatArray, ...
     return parts(num), parts(den), np.roots(np.asarray(den, dtype=float)).astype(complex)
 
 
-def _weighting_squared(name: str, frequency_hz: FloatArray) -> FloatArray:
+def _weighting_squared_from_parts(name: str, frequency_hz: FloatArray) -> FloatArray:
     """Return ``|W(j 2 pi f)|^2`` of a weighting at any array of frequencies [Hz]."""
     (ne, no), (de, do), _ = _weighting(name)
     x = (2.0 * np.pi * frequency_hz) ** 2
@@ -348,22 +316,10 @@ def _weighting_squared(name: str, frequency_hz: FloatArray) -> FloatArray:
 
 
 def _state_space(s: Mapping[str, FloatArray]) -> dict[str, FloatArray]:
-    """Return the stacked displacement-input realisation (:mod:`ridelab.analysis._discrete`)."""
-    M, C, K, Kr, Cr = (s[k] for k in ("M", "C", "K", "Kr", "Cr"))
-    V, n, _ = M.shape
-    Minv = np.linalg.inv(M)
-    Minv_K, Minv_C = Minv @ K, Minv @ C
-    G = Minv @ Cr
-    H = Minv @ (Kr - C @ G)
-    A = np.zeros((V, 2 * n, 2 * n))
-    A[:, :n, n:] = np.eye(n)
-    A[:, n:, :n] = -Minv_K
-    A[:, n:, n:] = -Minv_C
-    Da = s["Da"]
-    Cy = np.concatenate([s["Dq"] - Da @ Minv_K, s["Dv"] - Da @ Minv_C], axis=2)
-    Dy = s["Er"] + s["Dv"] @ G + Da @ H
-    Ey = s["Erd"] + Da @ G
-    return {"A": A, "B": np.concatenate([G, H], axis=1), "Cy": Cy, "Dy": Dy, "Ey": Ey}
+    """Return the stacked displacement-input realisation of :meth:`VariantFamily.stack`."""
+    return stacked_realisation(
+        *(s[k] for k in ("M", "C", "K", "Kr", "Cr", "Dq", "Dv", "Da", "Er", "Erd"))
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -517,14 +473,6 @@ def _grids(
     for v, (f, w) in enumerate(grids):
         nodes[v, : f.size], weights[v, : f.size] = f, w
     return nodes, weights
-
-
-@lru_cache(maxsize=1)
-def _blas_controller() -> Any:
-    from threadpoolctl import ThreadpoolController
-
-    # inspecting the loaded libraries is the slow part of threadpoolctl: do it once
-    return ThreadpoolController()
 
 
 @dataclass(frozen=True, eq=False)
@@ -774,7 +722,7 @@ def _ride_rms(
         & (natural <= high),
         axis=1,
     )
-    even_odd, weighting_poles = _weighting(weighting)[:2], _weighting(weighting)[2]
+    *even_odd, weighting_poles = _weighting(weighting)
     poles = np.concatenate([lam, np.broadcast_to(weighting_poles, (V, weighting_poles.size))], 1)
     poles = np.ascontiguousarray(poles)
     y = stacked["y"]
@@ -836,7 +784,7 @@ def _ride_rms(
         _moments(
             np.ascontiguousarray(2.0 * np.pi * f),
             np.ascontiguousarray(weights),
-            np.ascontiguousarray(road * _weighting_squared(weighting, f)),
+            np.ascontiguousarray(road * _weighting_squared_from_parts(weighting, f)),
             np.ascontiguousarray(road),
             np.ascontiguousarray(gamma),
             np.ascontiguousarray(groups),

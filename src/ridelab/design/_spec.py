@@ -592,7 +592,7 @@ def _quantity_kind(base: Vehicle | Structure, name: str, key_kinds: dict[str, st
 
 def metric_columns(spec: SweepSpec) -> list[str]:
     """Return the names of the metric columns a sweep of ``spec`` writes, in order."""
-    from ..analysis._ride_batch import ride_outputs
+    from ..analysis._ride import ride_outputs
     from ..models._templates import build_model
 
     model = build_model(spec.base)

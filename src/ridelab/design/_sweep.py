@@ -170,7 +170,8 @@ def _peaks(
     speed: float,
 ) -> dict[str, FloatArray]:
     """Return the time-domain peaks of a profile scenario at one speed, ``(V,)`` each."""
-    from ..analysis._ride_batch import _static_tire_loads, ride_outputs
+    from ..analysis._ride import ride_outputs
+    from ..analysis._ride_batch import _static_tire_loads
     from ..analysis._simulate import simulate_batch, time_grid
     from ..models._linear import make_channel
     from ..models._templates import build_model
