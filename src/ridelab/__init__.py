@@ -64,7 +64,6 @@ from .analysis._simulate import (
     time_grid,
 )
 from .analysis._spectra import Spectrum, psd, psd_peaks
-from .design._identify import Identification, identify
 from .models._files import (
     DEFAULT_PRESET,
     list_presets,
@@ -189,3 +188,13 @@ __all__ = [
     "transfer_functions",
     "wheel_inputs",
 ]
+
+
+def __getattr__(name: str) -> object:
+    # identification pulls in the design package and scipy.optimize: only when asked for,
+    # so that `import ridelab` (and every CLI call) stays quick
+    if name in ("Identification", "identify"):
+        from .design import _identify
+
+        return getattr(_identify, name)
+    raise AttributeError(f"module 'ridelab' has no attribute {name!r}")

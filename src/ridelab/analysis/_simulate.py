@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -32,6 +32,9 @@ from ._discrete import (
     stack_displacement_input_forms,
 )
 from ._kernels import LANES, batch_kernel, dense_recurrence, modal_recurrence
+
+if TYPE_CHECKING:
+    from ._modal import ModalAnalysis
 
 __all__ = [
     "BatchResult",
@@ -223,7 +226,7 @@ class SimulationResult:
 
 
 def mode_initial_state(
-    model: LinearModel, number: int, amplitude: float = 0.01
+    model: LinearModel, number: int, amplitude: float = 0.01, *, modes: ModalAnalysis | None = None
 ) -> tuple[FloatArray, FloatArray]:
     """Return initial displacements along undamped mode ``number`` (1 = lowest), at rest.
 
@@ -235,6 +238,8 @@ def mode_initial_state(
         Mode number, 1-based, ascending by undamped frequency.
     amplitude
         Value of the largest shape component [m or rad].
+    modes
+        The model's :class:`~ridelab.ModalAnalysis`, if the caller already has it.
 
     Returns
     -------
@@ -243,7 +248,7 @@ def mode_initial_state(
     """
     from ._modal import modal_analysis
 
-    undamped = modal_analysis(model).undamped
+    undamped = (modal_analysis(model) if modes is None else modes).undamped
     if not 1 <= number <= len(undamped):
         raise ParameterError(
             "initial_mode", f"{number} is not a mode number; expected 1 to {len(undamped)}"

@@ -514,7 +514,7 @@ def _free_responses(
     for number, mode in enumerate(modes.undamped, start=1):
         if not mode.frequency > 0:
             continue
-        q0, qdot0 = mode_initial_state(model, number)
+        q0, qdot0 = mode_initial_state(model, number, modes=modes)
         result = simulate(model, t, q0=q0, qdot0=qdot0, outputs=coordinates)
         spectra, peaks = [], {}
         frequency = None

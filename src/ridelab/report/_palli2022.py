@@ -455,9 +455,12 @@ def _symbolic(vehicle: Any) -> tuple[tuple[MatrixCheck, ...], dict[str, Any], st
 
 
 def _amplitude_search(
-    vehicle: Any, omega: float, amplitude: float, phases: np.ndarray
-) -> dict[str, np.ndarray]:
-    """Return the steady bounce and pitch amplitudes over a grid of (m, J)."""
+    vehicle: Any, omega: float, amplitude: float, phase_sets: dict[str, np.ndarray]
+) -> dict[str, dict[str, np.ndarray]]:
+    """Return the steady bounce and pitch amplitudes over a grid of (m, J), per phasing.
+
+    The grid's responses are computed once; each phasing only weights them differently.
+    """
     from ..analysis._frequency import frequency_response_batch
     from ..models._templates import build_model
 
@@ -469,14 +472,17 @@ def _amplitude_search(
         for J in inertias
     ]
     H = frequency_response_batch(models, [omega], ["body.bounce", "body.pitch"])[:, 0]
-    steady = amplitude * np.abs(H @ np.exp(-1j * phases))  # (variants, 2)
     shape = (masses.size, inertias.size)
-    return {
-        "mass": masses,
-        "inertia": inertias,
-        "bounce": steady[:, 0].reshape(shape),
-        "pitch": steady[:, 1].reshape(shape),
-    }
+    searches = {}
+    for name, phases in phase_sets.items():
+        steady = amplitude * np.abs(H @ np.exp(-1j * phases))  # (variants, 2)
+        searches[name] = {
+            "mass": masses,
+            "inertia": inertias,
+            "bounce": steady[:, 0].reshape(shape),
+            "pitch": steady[:, 1].reshape(shape),
+        }
+    return searches
 
 
 def _steady_reason(
@@ -1068,10 +1074,12 @@ def reproduce_palli2022(
     )
     exact = np.asarray(road.input_phases)
     explicit = np.where(lags > 0, np.pi, 0.0)
-    searches = {
-        "the paper's 180° rear phase": _amplitude_search(vehicle, omega, 0.01, explicit),
-        "the exact wheelbase delay": _amplitude_search(vehicle, omega, 0.01, exact),
-    }
+    searches = _amplitude_search(
+        vehicle,
+        omega,
+        0.01,
+        {"the paper's 180° rear phase": explicit, "the exact wheelbase delay": exact},
+    )
     assert road.steady is not None and road.steady_rear_phase is not None
     for which, coordinate, text, unit in (
         ("bounce", "body.bounce", "nearly 4 mm", "m"),
