@@ -74,13 +74,14 @@ def check_command(
     file: Annotated[str, typer.Argument(help="The vehicle file (.toml) or a preset name.")],
 ) -> None:
     """Validate a vehicle file and print its parameters in SI units."""
-    from ..models._files import load_model, load_structure, load_vehicle
+    from ..models._files import load_vehicle_or_structure, lowered
+    from ..models._structure import Structure
     from ..models._vehicle import FIELD_UNITS
 
-    structure = load_structure(file)
+    loaded = load_vehicle_or_structure(file)
     console = _console()
-    if not structure.template:  # a user-defined model: its parts and parameters
-        model = load_model(file)
+    if isinstance(loaded, Structure):  # a user-defined model: its parts and parameters
+        structure, model = loaded, lowered(loaded, file)
         console.print(
             f"{file}: valid user-defined model" + (f", {structure.name}" if structure.name else "")
         )
@@ -93,7 +94,7 @@ def check_command(
             table.add_row(q.name, repr(q.value), q.unit, q.symbol)
         console.print(table)
         return
-    vehicle = load_vehicle(file)
+    vehicle = loaded
     console.print(
         f"{file}: valid {vehicle.template}" + (f", {vehicle.name}" if vehicle.name else "")
     )

@@ -396,7 +396,7 @@ def parse_spec(text: str, *, folder: str | Path = ".") -> SweepSpec:
     SpecError
         For malformed TOML or an invalid field, naming it.
     """
-    from ..models._files import KEY_KINDS, load_structure, load_vehicle
+    from ..models._files import KEY_KINDS, load_vehicle_or_structure
     from ..roads._random import IsoRoad
     from ..roads._spec import parse_road
 
@@ -413,12 +413,9 @@ def parse_spec(text: str, *, folder: str | Path = ".") -> SweepSpec:
     named = Path(folder) / data.vehicle
     where = str(named) if named.exists() or data.vehicle.endswith(".toml") else data.vehicle
     try:
-        base: Vehicle | Structure = load_vehicle(where)
+        base: Vehicle | Structure = load_vehicle_or_structure(where)
     except RidelabError as exc:
-        try:  # a user-defined model file ([bodies])
-            base = load_structure(where)
-        except RidelabError:
-            raise SpecError(f"vehicle: {exc}") from None
+        raise SpecError(f"vehicle: {exc}") from None
     known = base.parameters()
 
     seat = None

@@ -511,16 +511,53 @@ def read_vehicle_file(path: str | Path) -> Vehicle:
         the message starts with the file name.
     """
     path = Path(path)
-    data = _read_toml(path)
-    if _is_model_file(data):
+    return _vehicle_only(_parse_file(path, _read_toml(path)), path)
+
+
+def _parse_file(path: Path, data: dict[str, Any]) -> Vehicle | Structure:
+    """Return a file's vehicle, or its user-defined model's parts; errors name the file."""
+    from ._model_files import parse_structure
+
+    try:
+        if _is_model_file(data):
+            return parse_structure(_without_published(data))
+        return parse_vehicle(data)
+    except VehicleFileError as exc:
+        raise VehicleFileError(f"{path}: {exc}") from None
+
+
+def _vehicle_only(loaded: Vehicle | Structure, path: Path | None) -> Vehicle:
+    if isinstance(loaded, Structure):
         raise VehicleFileError(
             f"{path}: a user-defined model ([bodies]), not a vehicle of a template; "
             "this needs a vehicle file or a preset"
         )
-    try:
-        return parse_vehicle(data)
-    except VehicleFileError as exc:
-        raise VehicleFileError(f"{path}: {exc}") from None
+    return loaded
+
+
+def _load(
+    name_or_path: str | Path | None,
+) -> tuple[Vehicle | Structure, dict[str, Any], Path | None]:
+    """Read a preset or a file once: its vehicle or model, its document and path (None: preset).
+
+    Raises
+    ------
+    VehicleFileError
+        For an unknown preset (the closest names are suggested) or a bad file.
+    """
+    text = DEFAULT_PRESET if name_or_path is None else str(name_or_path)
+    presets = _preset_files()
+    if text in presets:
+        data = tomllib.loads(presets[text].read_text(encoding="utf-8"))
+        return parse_vehicle(data), data, None
+    path = _model_path(text)
+    if path is None:
+        hint = did_you_mean(text, list(presets), n=2, cutoff=0.4)
+        raise VehicleFileError(
+            f"vehicle {text!r}: no such file or preset{hint}; presets: {', '.join(sorted(presets))}"
+        )
+    data = _read_toml(path)
+    return _parse_file(path, data), data, path
 
 
 def load_structure(name_or_path: str | Path | None = None) -> Structure:
@@ -547,19 +584,23 @@ def load_structure(name_or_path: str | Path | None = None) -> Structure:
     >>> [b.name for b in load_structure("ctms-bus").bodies]
     ['body', 'wheel']
     """
-    from ._model_files import parse_structure
     from ._templates import template_structure
 
-    path = _model_path(name_or_path)
-    if path is None:
-        return template_structure(load_vehicle(name_or_path))
-    data = _read_toml(path)
-    if not _is_model_file(data):
-        return template_structure(read_vehicle_file(path))
-    try:
-        return parse_structure(_without_published(data))
-    except VehicleFileError as exc:
-        raise VehicleFileError(f"{path}: {exc}") from None
+    loaded = _load(name_or_path)[0]
+    return loaded if isinstance(loaded, Structure) else template_structure(loaded)
+
+
+def load_vehicle_or_structure(name_or_path: str | Path | None = None) -> Vehicle | Structure:
+    """Load a preset or vehicle file as its :class:`Vehicle`, a model file as its parts.
+
+    For callers that take either (sweeps vary the parameters of both).
+
+    Raises
+    ------
+    VehicleFileError
+        For an unknown preset or a bad file, in one line.
+    """
+    return _load(name_or_path)[0]
 
 
 def load_model(name_or_path: str | Path | None = None) -> LinearModel:
@@ -585,9 +626,19 @@ def load_model(name_or_path: str | Path | None = None) -> LinearModel:
     >>> load_model("ctms-bus").coordinates
     ('body.bounce', 'wheel.hop')
     """
+    return lowered(load_structure(name_or_path), name_or_path)
+
+
+def lowered(structure: Structure, name_or_path: str | Path | None) -> LinearModel:
+    """Return the linear model of a structure loaded from ``name_or_path``.
+
+    Raises
+    ------
+    VehicleFileError
+        For a model that cannot be lowered (a rigid-body mode), naming the file.
+    """
     from ._structure import lower
 
-    structure = load_structure(name_or_path)
     try:
         return lower(structure)
     except ModelError as exc:
@@ -659,20 +710,8 @@ def load_vehicle(name_or_path: str | Path | None = None) -> Vehicle:
     >>> load_vehicle().template
     'bounce-pitch'
     """
-    if name_or_path is None:
-        name_or_path = DEFAULT_PRESET
-    text = str(name_or_path)
-    presets = _preset_files()
-    if text in presets:
-        data = tomllib.loads(presets[text].read_text(encoding="utf-8"))
-        return parse_vehicle(data)
-    path = Path(text)
-    if path.exists() or path.suffix == ".toml" or "/" in text:
-        return read_vehicle_file(path)
-    hint = did_you_mean(text, list(presets), n=2, cutoff=0.4)
-    raise VehicleFileError(
-        f"vehicle {text!r}: no such file or preset{hint}; presets: {', '.join(sorted(presets))}"
-    )
+    loaded, _, path = _load(name_or_path)
+    return _vehicle_only(loaded, path)
 
 
 def published_values(name_or_path: str | Path | None = None) -> Published:
@@ -699,16 +738,8 @@ def published_values(name_or_path: str | Path | None = None) -> Published:
     >>> [(v.quantity, v.value) for v in p.values][:2]
     [('undamped.bounce.frequency', 5.8593), ('undamped.pitch.frequency', 9.4341)]
     """
-    text = DEFAULT_PRESET if name_or_path is None else str(name_or_path)
-    presets = _preset_files()
-    if text in presets:
-        data = tomllib.loads(presets[text].read_text(encoding="utf-8"))
-        where = ""
-    else:
-        load_structure(text)  # the file itself must be valid; unknown presets fail here
-        path = Path(text)
-        data = _read_toml(path)
-        where = f"{path}: "
+    _, data, path = _load(name_or_path)  # the file itself must be valid
+    where = "" if path is None else f"{path}: "
     if "published" not in data:
         return Published()
     try:
