@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._errors import ParameterError
-from ._spec import SweepSpec, matching
+from ._spec import SweepSpec, matching, metric_columns
 
 __all__ = ["OptimizationResult", "optimize"]
 
@@ -86,21 +86,20 @@ class _Problem:
     ``t`` subject to ``t - f_i >= 0``, with ``t`` an extra variable.
     """
 
-    def __init__(self, spec: SweepSpec, objective: str, frame: Any) -> None:
+    def __init__(self, spec: SweepSpec, objective: str, names: list[str]) -> None:
         import fnmatch
 
         self.spec = spec
         self.ranges = spec.parameters
         self.evaluations = 0
-        names = [str(c) for c in frame.columns]
         self.objectives = fnmatch.filter(names, objective)
         if not self.objectives:
-            matching(frame, objective)  # raises, naming the closest columns
+            matching(names, objective)  # raises, naming the closest columns
         self.bounds: list[tuple[str, float, float]] = []  # column, bound, sign
         for c in spec.constraints:
             columns = fnmatch.filter(names, c.metric)
             if not columns:
-                matching(frame, c.metric)
+                matching(names, c.metric)
             for column in columns:
                 if c.max is not None:
                     self.bounds.append((column, c.max, -1.0))
@@ -166,10 +165,7 @@ def optimize(spec: SweepSpec, *, method: str | None = None) -> OptimizationResul
     ParameterError
         If the spec has no ``[optimize]`` table or names an unknown method.
     """
-    import pandas as pd
     import scipy.optimize
-
-    from ._sweep import evaluate_designs
 
     if spec.optimize is None:
         raise ParameterError(
@@ -186,10 +182,8 @@ def optimize(spec: SweepSpec, *, method: str | None = None) -> OptimizationResul
                 start[j] = float(r.to_unit(spec.optimize.start[r.name]))
         if np.any((start < 0) | (start > 1)):
             raise ParameterError("optimize.start", "lies outside the parameters' ranges")
-    probe = pd.DataFrame(
-        evaluate_designs(spec, np.stack([r.from_unit(0.5) for r in spec.parameters])[None])
-    )
-    problem = _Problem(spec, spec.optimize.objective, probe)
+    # the result columns follow from the spec alone: no evaluation needed to name them
+    problem = _Problem(spec, spec.optimize.objective, metric_columns(spec))
     k = len(problem.objectives)
     bounds = [(0.0, 1.0)] * P
     if problem.epigraph:

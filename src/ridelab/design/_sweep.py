@@ -127,13 +127,20 @@ def evaluate_designs(spec: SweepSpec, values: FloatArray) -> dict[str, FloatArra
     dict
         Column name (:func:`ridelab.design._spec.metric_columns`) to ``(V,)`` values.
     """
-    from ..analysis._ride_batch import evaluate_ride, modal_metrics, pole_residue_batch
+    from ..analysis._ride_batch import (
+        _static_tire_loads,
+        evaluate_ride,
+        modal_metrics,
+        pole_residue_batch,
+    )
 
     values = np.atleast_2d(np.asarray(values, dtype=float))
     family = _family(spec)
     stacked = family.stack(values)
     forms = pole_residue_batch(stacked)
     columns: dict[str, FloatArray] = {}
+    models: list[Any] | None = None
+    static: FloatArray | None = None
     for scenario in spec.scenarios:
         if scenario.kind == "random":
             batch = evaluate_ride(
@@ -152,8 +159,12 @@ def evaluate_designs(spec: SweepSpec, values: FloatArray) -> dict[str, FloatArra
                 for name, data in metrics.items():
                     columns[f"{scenario.name}/{speed_label(speed)}/{name}"] = data[:, s]
         else:
+            if models is None:  # the designs' models, once for every profile and speed
+                models = _peak_models(spec, family, stacked, values)
+                static = _static_tire_loads(stacked)
             for speed in scenario.speeds:
-                for name, data in _peaks(spec, family, stacked, values, scenario, speed).items():
+                peaks = _peaks(family, stacked, models, static, scenario, speed)
+                for name, data in peaks.items():
                     columns[f"{scenario.name}/{speed_label(speed)}/{name}"] = data
     if "modal" in spec.metrics:
         for name, data in modal_metrics(forms, len(family.coordinates)).items():
@@ -161,21 +172,13 @@ def evaluate_designs(spec: SweepSpec, values: FloatArray) -> dict[str, FloatArra
     return columns
 
 
-def _peaks(
-    spec: SweepSpec,
-    family: Any,
-    stacked: dict[str, FloatArray],
-    values: FloatArray,
-    scenario: Any,
-    speed: float,
-) -> dict[str, FloatArray]:
-    """Return the time-domain peaks of a profile scenario at one speed, ``(V,)`` each."""
+def _peak_models(
+    spec: SweepSpec, family: Any, stacked: dict[str, FloatArray], values: FloatArray
+) -> list[Any]:
+    """Return each design's linear model with the ride outputs, for the time simulations."""
     from ..analysis._ride import ride_outputs
-    from ..analysis._ride_batch import _static_tire_loads
-    from ..analysis._simulate import simulate_batch, time_grid
     from ..models._linear import make_channel
     from ..models._templates import build_model
-    from ..roads._wheel_inputs import wheel_inputs
 
     base = build_model(spec.base)
     n, m = base.n_dof, base.n_inputs
@@ -218,8 +221,26 @@ def _peaks(
             )
         else:
             models.append(ride_outputs(family.model(values[v]), spec.seat)[0])
+    return models
+
+
+def _peaks(
+    family: Any,
+    stacked: dict[str, FloatArray],
+    models: list[Any],
+    static: FloatArray,
+    scenario: Any,
+    speed: float,
+) -> dict[str, FloatArray]:
+    """Return the time-domain peaks of a profile scenario at one speed, ``(V,)`` each.
+
+    ``static`` holds each design's static tyre loads ``(V, corners)`` [N].
+    """
+    from ..analysis._simulate import simulate_batch, time_grid
+    from ..roads._wheel_inputs import wheel_inputs
+
     t = time_grid(scenario.duration, scenario.dt)
-    peak = np.empty((values.shape[0], len(family.outputs)))
+    peak = np.empty((len(models), len(family.outputs)))
     # designs that put the tyres at different places see different inputs: group them
     lags = np.round(stacked["lags"], 12)
     for key in np.unique(lags, axis=0):
@@ -228,7 +249,6 @@ def _peaks(
         result = simulate_batch([models[r] for r in rows], t, road, outputs=family.outputs)
         peak[rows] = result.peak
     c = len(family.corners)
-    static = _static_tire_loads(stacked)
     data = {"peak_acceleration": peak[:, 0]}
     for i, corner in enumerate(family.corners):
         data[f"peak_suspension_deflection.{corner}"] = peak[:, 1 + i]
