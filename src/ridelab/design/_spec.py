@@ -79,8 +79,6 @@ FloatArray = NDArray[np.float64]
 
 #: Metric groups a spec may ask for.
 METRIC_GROUPS = ("ride", "peaks", "modal")
-#: Sampling methods.
-METHODS = ("grid", "lhs", "random")
 #: Quantity kind of a user model's parameter, by its SI unit.
 _UNIT_KINDS = {
     "kg": "mass",
