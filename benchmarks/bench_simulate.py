@@ -440,7 +440,7 @@ def single_breakdown(model, time_, road, q0, qdot0, repeats: int) -> list[tuple[
 
     prepared = sim._prepare(model, time_, road, None)
     system, dt, U = prepared.system, prepared.dt, prepared.elevation
-    n, N = system.n_states, time_.size
+    n, (m, N) = system.n_states, U.shape
     x0 = np.concatenate([q0, qdot0 - system.G @ U[:, 0]])
     discrete = discretize_foh(system.A, system.B, dt)
     modal = recurrence_form(discrete, prepared.eigenvalues, prepared.eigenvectors)
@@ -448,67 +448,56 @@ def single_breakdown(model, time_, road, q0, qdot0, repeats: int) -> list[tuple[
     if not modal.modal:
         raise RuntimeError("the modal recurrence was not chosen for this model")
     rate = road.rate if np.any(system.Ey) else None
-    G = np.hstack(
-        [system.Cy @ modal.T, system.Cy @ modal.F1 + system.Dy]
-        + ([system.Ey] if rate is not None else [])
-    )
+    if rate is not None:
+        raise RuntimeError("the breakdown covers roads without a rate feedthrough")
+    G = np.hstack([system.Cy @ modal.T, system.Cy @ modal.offset + system.Dy])
     block = min(sim._BLOCK, N)
     blocks = [(start, min(start + block, N)) for start in range(0, N, block)]
-    W = np.empty((block, n))
-    Z = np.empty((block + 1, G.shape[1]))
-    Z[0, :n] = modal.initial_state(x0, U[:, 0])
+    forcing_matrix = np.hstack([modal.Gamma.T, np.eye(m)])
+    Z = np.empty((N, G.shape[1]))
     Y = np.empty((N, G.shape[0]))
     G_T = np.ascontiguousarray(G.T)
-    Ud = U if rate is None else rate
 
     def forcing():
         for start, stop in blocks:
-            np.matmul(U[:, start:stop].T, modal.Gamma.T, out=W[: stop - start])
+            np.matmul(U[:, start:stop].T, forcing_matrix, out=Z[start:stop])
+        Z[0, :n] = modal.initial_state(x0, U[:, 0])
 
     def recurrence(form):
-        kernel = modal_recurrence if form.modal else dense_recurrence
-        first = (form.pairs, form.reals) if form.modal else (form.Phi,)
-
         def run():
+            # in place: rerun on the forcing each time
+            forcing()
             for start, stop in blocks:
-                kernel(*first, W[: stop - start], U, Ud, start, Z[: stop - start + 1])
+                rows = Z[max(start - 1, 0) : stop]
+                if form.modal:
+                    modal_recurrence(form.pairs, form.reals, rows)
+                else:
+                    dense_recurrence(form.Phi, rows)
 
         return run
 
     def outputs():
         for start, stop in blocks:
-            np.matmul(Z[: stop - start], G_T, out=Y[start:stop])
-
-    def outputs_2_blas_threads():
-        with threadpool_limits(2, user_api="blas"):
-            outputs()
+            np.matmul(Z[start:stop], G_T, out=Y[start:stop])
 
     def outputs_in_cache():
         # the same products into one block-sized array: what is left without the memory traffic
         # and first-touch page faults of the (p, N) result
         for start, stop in blocks:
-            np.matmul(Z[: stop - start], G_T, out=Y[: stop - start])
+            np.matmul(Z[start:stop], G_T, out=Y[: stop - start])
 
     def fresh_outputs():
         fresh = np.empty((N, G.shape[0]))
         for start, stop in blocks:
-            np.matmul(Z[: stop - start], G_T, out=fresh[start:stop])
+            np.matmul(Z[start:stop], G_T, out=fresh[start:stop])
         return fresh
 
-    def fresh_channel_major():
-        # the layout of a first draft: each block touches every channel's row, and so every
-        # page of the fresh array in its first block
-        fresh = np.empty((G.shape[0], N))
-        for start, stop in blocks:
-            np.matmul(G, Z[: stop - start].T, out=fresh[:, start:stop])
-        return fresh
-
-    def sequential_outputs():
-        # the previous design: all states first, then one product over all steps
-        Zall = np.empty((N, G.shape[1]))
-        return Zall @ G.T
+    def step(threads):
+        return lambda: sim._step(system, modal, x0, U, None, threads)
 
     forcing()
+    recurrence(modal)()
+    forcing_alone = measure(forcing, repeats)[0]
     stages = [
         (
             "_prepare (checks, displacement-input form, eig)",
@@ -521,20 +510,27 @@ def single_breakdown(model, time_, road, q0, qdot0, repeats: int) -> list[tuple[
             "recurrence_form (modal basis, blocks)",
             lambda: recurrence_form(discrete, prepared.eigenvalues, prepared.eigenvectors),
         ),
-        ("forcing products (W = U' Gamma', by blocks)", forcing),
-        ("modal recurrence (numba, by blocks)", recurrence(modal)),
+        ("forcing products ([w u] = u' [Gamma' I], by blocks)", forcing),
+        ("modal recurrence (numba, in place, by blocks)", recurrence(modal)),
         ("  for comparison: dense recurrence (fallback)", recurrence(dense)),
         ("output products (Y = [z u] G', by blocks, into Y)", outputs),
         ("  same, into one cache-sized block", outputs_in_cache),
-        ("  same, 2 BLAS threads", outputs_2_blas_threads),
-        ("  for comparison: one product over all steps (fresh Z, Y)", sequential_outputs),
         ("  same, into a fresh (N, p) array (as simulate does)", fresh_outputs),
-        ("  same, into a fresh (p, N) array (channel-major)", fresh_channel_major),
+        ("forcing, recurrence and outputs (_step), 1 thread", step(1)),
+        ("forcing, recurrence and outputs (_step), 2 threads", step(2)),
     ]
-    return [(label, measure(fn, repeats)[0]) for label, fn in stages]
+    # the recurrence works in place, so its runs redo the forcing: its median is taken out
+    recurrences = {stages[6][0], stages[7][0]}
+    timed = [(label, measure(fn, repeats)[0]) for label, fn in stages]
+    return [
+        (label, Timing(t.median - forcing_alone.median, t.low, t.high, t.n))
+        if label in recurrences
+        else (label, t)
+        for label, t in timed
+    ]
 
 
-def bench_single(report: Report, sizes: Sizes, start_threads: int) -> None:
+def bench_single(report: Report, sizes: Sizes) -> None:
     time_ = ridelab.time_grid(sizes.single_steps * DT, DT)
     short = ridelab.time_grid(200 * DT, DT)
     steps = time_.size - 1
@@ -561,8 +557,8 @@ def bench_single(report: Report, sizes: Sizes, start_threads: int) -> None:
         def ours(m=model, r=road, a=q0, b=qdot0):
             return ridelab.simulate(m, time_, r, q0=a, qdot0=b)
 
-        def start_blas():
-            return blas_threads(start_threads)
+        def ours_1(m=model, r=road, a=q0, b=qdot0):
+            return ridelab.simulate(m, time_, r, q0=a, qdot0=b, threads=1)
 
         timed = measure_interleaved(
             [
@@ -581,21 +577,21 @@ def bench_single(report: Report, sizes: Sizes, start_threads: int) -> None:
                         s, short, r, x
                     ),
                 ),
-                Contender("ridelab, start BLAS", ours, sizes.single_repeats, context=start_blas),
+                Contender("ridelab, 1 thread", ours_1, sizes.single_repeats),
             ]
         )
         t_rl, result = timed["ridelab"]
         t_ls, y_ls = timed["lsim"]
         t_fr, y_fr = timed["forced_response"]
-        t_rl_blas = timed["ridelab, start BLAS"][0]
+        t_rl_1, result_1 = timed["ridelab, 1 thread"]
         with other_core_busy():
             busy = measure_interleaved(
                 [
-                    Contender("pinned", ours, sizes.single_repeats),
-                    Contender("start BLAS", ours, sizes.single_repeats, context=start_blas),
+                    Contender("default", ours, sizes.single_repeats),
+                    Contender("1 thread", ours_1, sizes.single_repeats),
                 ]
             )
-        t_busy_1, t_busy_blas = busy["pinned"][0], busy["start BLAS"][0]
+        t_busy, t_busy_1 = busy["default"][0], busy["1 thread"][0]
         assert result.channels == system.outputs
         d_ls, ch_ls = max_rel_diff(result.outputs, y_ls, result.channels)
         d_fr, ch_fr = max_rel_diff(result.outputs, y_fr, result.channels)
@@ -624,34 +620,35 @@ def bench_single(report: Report, sizes: Sizes, start_threads: int) -> None:
                 verdict(d_fr <= TARGET_REL_DIFF),
             )
         )
+        same = np.array_equal(result_1.outputs, result.outputs)
         report.rows.append(
             Row(
-                f"1. simulate, {label}, BLAS at {start_threads} threads (start-up default)",
-                t_rl_blas.ms(),
-                t_ls.ms() + " (1 thread)",
-                f"{t_ls.median / t_rl_blas.median:.1f}x",
+                f"1. simulate, {label}, threads=1 (no helper thread)",
+                t_rl_1.ms(),
+                t_ls.ms(),
+                f"{t_ls.median / t_rl_1.median:.1f}x",
+                f"{'identical to' if same else 'DIFFERS from'} the default; "
                 f"forced_response vs lsim: {d_peers:.1e} ({ch_peers})",
             )
         )
         report.rows.append(
             Row(
-                f"1. simulate, {label}, other core busy (a spinning process): BLAS 1 thread / "
-                f"{start_threads} threads",
-                f"{t_busy_1.ms()} / {t_busy_blas.ms()}",
+                f"1. simulate, {label}, other core busy (a spinning process): default / threads=1",
+                f"{t_busy.ms()} / {t_busy_1.ms()}",
                 f"{t_ls.ms()} (lsim, idle core)",
-                f"{t_ls.median / t_busy_1.median:.1f}x / {t_ls.median / t_busy_blas.median:.1f}x",
+                f"{t_ls.median / t_busy.median:.1f}x / {t_ls.median / t_busy_1.median:.1f}x",
             )
         )
         report.raw[f"single/{label}"] = {
-            "ridelab_other_core_busy_s": t_busy_1.__dict__,
-            "ridelab_blas_default_other_core_busy_s": t_busy_blas.__dict__,
+            "ridelab_other_core_busy_s": t_busy.__dict__,
+            "ridelab_threads_1_other_core_busy_s": t_busy_1.__dict__,
             "steps": steps,
             "states": states,
             "outputs": p,
             "ridelab_s": t_rl.__dict__,
             "lsim_s": t_ls.__dict__,
             "forced_response_s": t_fr.__dict__,
-            "ridelab_blas_default_s": t_rl_blas.__dict__,
+            "ridelab_threads_1_s": t_rl_1.__dict__,
             "rel_diff_lsim": d_ls,
             "rel_diff_forced_response": d_fr,
             "rel_diff_peers": d_peers,
@@ -661,7 +658,7 @@ def bench_single(report: Report, sizes: Sizes, start_threads: int) -> None:
         except Exception as error:  # private internals changed: keep the public results
             report.notes.append(f"single-run breakdown skipped ({label}): {error!r}")
             continue
-        loop = dict(stages)["modal recurrence (numba, by blocks)"]
+        loop = dict(stages)["modal recurrence (numba, in place, by blocks)"]
         stages += [("whole ridelab.simulate call", t_rl), ("lsim FOH whole call", t_ls)]
         columns.append(
             [(name, f"{1e3 * t.median:.3f} ms") for name, t in stages]
@@ -1117,9 +1114,7 @@ if sys.argv[1:] == ["kernel-first"]:  # load (or compile) the modal recurrence a
     import numpy as np
     from ridelab.analysis._kernels import modal_recurrence
     tk = time.perf_counter()
-    U = np.zeros((2, 4))
-    U.setflags(write=False)  # as the road's arrays are
-    modal_recurrence(np.zeros((4, 4)), np.zeros(0), np.zeros((3, 8)), U, U, 0, np.zeros((4, 10)))
+    modal_recurrence(np.zeros((4, 4)), np.zeros(0), np.zeros((3, 10)))
     kernel = time.perf_counter() - tk
 t2 = time.perf_counter()
 ridelab.simulate(model, grid, road)
@@ -1318,7 +1313,6 @@ def main(argv: list[str] | None = None) -> int:
     sizes = QUICK if args.quick else FULL
     report = Report()
     start_blas = blas_info()
-    start_threads = max((b["num_threads"] for b in start_blas), default=1)
     load_start = os.getloadavg()
     started = time.strftime("%Y-%m-%d %H:%M:%S %Z")
     wall = time.perf_counter()
@@ -1326,7 +1320,7 @@ def main(argv: list[str] | None = None) -> int:
         pinned = blas_info()
         if "1" in args.sections:
             with run_conditions(report, "1. single simulation"):
-                bench_single(report, sizes, start_threads)
+                bench_single(report, sizes)
         if "2" in args.sections:
             with run_conditions(report, "2. batch"):
                 bench_batch(report, sizes)

@@ -167,3 +167,80 @@ def test_blocks_join_seamlessly():
         model, t[:n], RoadInput(t[:n], road.elevation[:, :n], road.rate[:, :n], road.inputs)
     )
     assert relative_error(head.outputs, result.outputs[:, :n]) < 1e-12
+
+
+@pytest.mark.parametrize("name", ["ctms-bus", "palli2022-innova"])
+def test_the_helper_thread_gives_the_one_thread_result_bit_for_bit(name):
+    # the helper thread computes the outputs of blocks the recurrence has finished: a block
+    # handed out too early, twice or never shows as a difference in some of many runs (a
+    # wrong hand-over at the end of the recurrence showed in 12 of 200 runs of this test)
+    from ridelab.analysis._simulate import _BLOCK
+
+    model = build_model(load_vehicle(name))
+    q0 = np.full(model.n_dof, 0.01)
+    for blocks in (2, 3, 5, 12):
+        t = time_grid(blocks * _BLOCK * 1e-3, 1e-3)
+        road = wheel_inputs(model, parse_road("iso8608:class=C,seed=4"), 20.0, t)
+        one = simulate(model, t, road, q0=q0, threads=1)
+        for _ in range(60):
+            assert np.array_equal(simulate(model, t, road, q0=q0, threads=2).outputs, one.outputs)
+    # the default takes the helper thread for records this long
+    assert np.array_equal(simulate(model, t, road, q0=q0).outputs, one.outputs)
+
+
+def test_a_block_taken_by_the_helper_is_computed_even_if_the_call_ends_first():
+    # the helper has taken block 0 and waits for it; the recurrence finishes every block, this
+    # thread takes the others from the back and the call stops, all before the helper wakes
+    # (the condition's lock is held throughout): the helper must still compute block 0
+    import threading
+    import time
+
+    from ridelab.analysis._simulate import _Blocks
+
+    blocks, done = _Blocks(3), []
+    helper = threading.Thread(target=blocks.drain_front, args=(done.append,))
+    helper.start()
+    while blocks._front == 0:
+        time.sleep(1e-4)
+    with blocks._condition:
+        for b in range(3):
+            blocks.finished(b)
+        while (b := blocks.take_back()) is not None:
+            done.append(b)
+        blocks.stop()
+    helper.join(timeout=10)
+    assert not helper.is_alive()
+    assert sorted(done) == [0, 1, 2]
+
+
+def test_a_failing_recurrence_stops_the_helper_thread(monkeypatch):
+    from ridelab.analysis import _simulate
+    from ridelab.analysis._simulate import _BLOCK
+
+    model = build_model(load_vehicle("ctms-bus"))
+    t = time_grid(8 * _BLOCK * 1e-3, 1e-3)
+    road = wheel_inputs(model, parse_road("iso8608:class=C,seed=4"), 20.0, t)
+    expected = simulate(model, t, road, threads=1)
+    real, calls = _simulate.modal_recurrence, []
+
+    def failing(*args):
+        calls.append(1)
+        if len(calls) == 3:
+            raise FloatingPointError("injected")
+        real(*args)
+
+    monkeypatch.setattr(_simulate, "modal_recurrence", failing)
+    with pytest.raises(FloatingPointError, match="injected"):
+        simulate(model, t, road, threads=2)
+    monkeypatch.setattr(_simulate, "modal_recurrence", real)
+    # the helper thread is free again, not waiting for a block that never came
+    assert np.array_equal(simulate(model, t, road, threads=2).outputs, expected.outputs)
+
+
+@pytest.mark.parametrize("threads", [0, 3, 1.5])
+def test_threads_must_be_one_or_two(threads):
+    from ridelab import ParameterError
+
+    model = build_model(load_vehicle("ctms-bus"))
+    with pytest.raises(ParameterError, match=r"threads.*is not 1 or 2"):
+        simulate(model, time_grid(1.0, 1e-3), threads=threads)

@@ -268,18 +268,22 @@ MODAL_RESIDUAL_LIMIT = 1e-12
 class Recurrence:
     """The first-order-hold recurrence in the coordinates it is stepped in.
 
-    ``z[k+1] = L z[k] + Gamma u[k]`` and ``x[k] = T z[k] + F1 u[k]``: with
-    ``xi = x - F1 u`` the map ``x[k+1] = Phi x[k] + F0 u[k] + F1 u[k+1]`` of
-    :class:`DiscreteSystem` becomes ``xi[k+1] = Phi xi[k] + (Phi F1 + F0) u[k]``,
-    one input product a step instead of two, and ``z = T^-1 xi``.
+    ``z[k+1] = L z[k] + Gamma u[k+1]`` and ``x[k] = T z[k] + offset u[k]``. With
+    ``zeta = x + Phi^-1 F0 u`` the map ``x[k+1] = Phi x[k] + F0 u[k] + F1 u[k+1]``
+    of :class:`DiscreteSystem` becomes ``zeta[k+1] = Phi zeta[k] + (F1 + Phi^-1 F0)
+    u[k+1]``, and ``z = T^-1 zeta``: one input product a step instead of two, and
+    it is that of the same step, so that one product writes the forcing and the
+    input of each step side by side, and the recurrence overwrites the forcing
+    with the state in place. (``Phi = expm(A dt)`` is never singular, and for a
+    step that resolves the modes it is close to the identity.)
 
     Attributes
     ----------
     modal
         ``True``: ``T`` holds real modal vectors and ``L`` is block diagonal
         (``pairs``, ``reals``); ``False``: ``T = I`` and ``L = Phi`` (dense).
-    T, Gamma, F1
-        ``(n, n)``, ``(n, m)``, ``(n, m)``.
+    T, Gamma, offset
+        ``(n, n)``, ``(n, m)``, ``(n, m)``; ``offset = -Phi^-1 F0``.
     pairs
         ``(P, 4)``: the 2 x 2 diagonal blocks of ``L``, row by row, one per
         complex pair of eigenvalues, acting on the states ``2 i, 2 i + 1``.
@@ -297,7 +301,7 @@ class Recurrence:
     modal: bool
     T: FloatArray
     Gamma: FloatArray
-    F1: FloatArray
+    offset: FloatArray
     pairs: FloatArray
     reals: FloatArray
     Phi: FloatArray
@@ -305,8 +309,8 @@ class Recurrence:
 
     def initial_state(self, x0: FloatArray, u0: FloatArray) -> FloatArray:
         """Return ``z[0]`` from the state ``x[0]`` and the input ``u[0]``."""
-        xi = x0 - self.F1 @ u0
-        return np.linalg.solve(self.T, xi) if self.modal else xi
+        zeta = x0 - self.offset @ u0
+        return np.linalg.solve(self.T, zeta) if self.modal else zeta
 
 
 def recurrence_form(
@@ -354,14 +358,15 @@ def recurrence_form(
     relative to ``L``.
     """
     n = discrete.Phi.shape[0]
-    Gamma = discrete.Phi @ discrete.F1 + discrete.F0
+    offset = -np.linalg.solve(discrete.Phi, discrete.F0)
+    Gamma = discrete.F1 - offset
 
     def dense(condition: float) -> Recurrence:
         return Recurrence(
             modal=False,
             T=np.eye(n),
             Gamma=Gamma,
-            F1=discrete.F1,
+            offset=offset,
             pairs=np.empty((0, 4)),
             reals=np.empty(0),
             Phi=discrete.Phi,
@@ -402,7 +407,7 @@ def recurrence_form(
         modal=True,
         T=T,
         Gamma=np.linalg.solve(T, Gamma),
-        F1=discrete.F1,
+        offset=offset,
         pairs=pairs.reshape(P, 4),
         reals=np.diag(L)[2 * P :].copy(),
         Phi=discrete.Phi,

@@ -1,7 +1,7 @@
 """Compiled kernels (numba, cached on disk) for the time-stepping recurrences.
 
 A linear simulation is two matrix products over all steps (the forcing from
-the road, and the outputs) around a recurrence ``z[k+1] = L z[k] + w[k]``
+the road, and the outputs) around a recurrence ``z[k] = L z[k-1] + w[k]``
 that is inherently sequential. The products are BLAS calls; the recurrence is
 the part compiled here, in two forms: block-diagonal ``L`` (real modal
 coordinates, a few flops a state) and dense ``L`` (the fallback). The batch
@@ -22,30 +22,67 @@ LANES = 64
 
 
 @numba.njit(cache=True, nogil=True, fastmath=False)
-def _copy_inputs(U, Ud, start, count, n, Z):  # pragma: no cover - compiled
-    """Copy ``U[:, start + k]``, and ``Ud[:, start + k]`` if there is room, into ``Z[k, n:]``.
-
-    Done here rather than by a strided NumPy copy of each block: it is nearly free in
-    the loop that has just written the block's states.
-    """
-    m = U.shape[0]
-    rate = Z.shape[1] >= n + 2 * m
-    for k in range(count):
-        row = Z[k]
-        for j in range(m):
-            row[n + j] = U[j, start + k]
-        if rate:
-            for j in range(m):
-                row[n + m + j] = Ud[j, start + k]
+def _four_pairs(pairs, i, Z):  # pragma: no cover - compiled
+    """Step pairs ``i`` to ``i + 3`` over the block, their states held in registers."""
+    j = 2 * i
+    z = Z[0]
+    a0, b0, a1, b1 = z[j], z[j + 1], z[j + 2], z[j + 3]
+    a2, b2, a3, b3 = z[j + 4], z[j + 5], z[j + 6], z[j + 7]
+    p00, p01, p02, p03 = pairs[i, 0], pairs[i, 1], pairs[i, 2], pairs[i, 3]
+    p10, p11, p12, p13 = pairs[i + 1, 0], pairs[i + 1, 1], pairs[i + 1, 2], pairs[i + 1, 3]
+    p20, p21, p22, p23 = pairs[i + 2, 0], pairs[i + 2, 1], pairs[i + 2, 2], pairs[i + 2, 3]
+    p30, p31, p32, p33 = pairs[i + 3, 0], pairs[i + 3, 1], pairs[i + 3, 2], pairs[i + 3, 3]
+    for k in range(1, Z.shape[0]):
+        w = Z[k]
+        a0, b0 = p00 * a0 + p01 * b0 + w[j], p02 * a0 + p03 * b0 + w[j + 1]
+        a1, b1 = p10 * a1 + p11 * b1 + w[j + 2], p12 * a1 + p13 * b1 + w[j + 3]
+        a2, b2 = p20 * a2 + p21 * b2 + w[j + 4], p22 * a2 + p23 * b2 + w[j + 5]
+        a3, b3 = p30 * a3 + p31 * b3 + w[j + 6], p32 * a3 + p33 * b3 + w[j + 7]
+        w[j], w[j + 1], w[j + 2], w[j + 3] = a0, b0, a1, b1
+        w[j + 4], w[j + 5], w[j + 6], w[j + 7] = a2, b2, a3, b3
 
 
 @numba.njit(cache=True, nogil=True, fastmath=False)
-def modal_recurrence(pairs, reals, W, U, Ud, start, Z):  # pragma: no cover - compiled
-    """Step one block of ``z[k+1] = L z[k] + W[k]``, ``L`` block diagonal, into ``[z, u, u']``.
+def _two_pairs(pairs, i, Z):  # pragma: no cover - compiled
+    """Step pairs ``i`` and ``i + 1`` over the block."""
+    j = 2 * i
+    z = Z[0]
+    a0, b0, a1, b1 = z[j], z[j + 1], z[j + 2], z[j + 3]
+    p00, p01, p02, p03 = pairs[i, 0], pairs[i, 1], pairs[i, 2], pairs[i, 3]
+    p10, p11, p12, p13 = pairs[i + 1, 0], pairs[i + 1, 1], pairs[i + 1, 2], pairs[i + 1, 3]
+    for k in range(1, Z.shape[0]):
+        w = Z[k]
+        a0, b0 = p00 * a0 + p01 * b0 + w[j], p02 * a0 + p03 * b0 + w[j + 1]
+        a1, b1 = p10 * a1 + p11 * b1 + w[j + 2], p12 * a1 + p13 * b1 + w[j + 3]
+        w[j], w[j + 1], w[j + 2], w[j + 3] = a0, b0, a1, b1
+
+
+@numba.njit(cache=True, nogil=True, fastmath=False)
+def _one_pair(pairs, i, Z):  # pragma: no cover - compiled
+    """Step pair ``i`` over the block."""
+    j = 2 * i
+    a0, b0 = Z[0, j], Z[0, j + 1]
+    p00, p01, p02, p03 = pairs[i, 0], pairs[i, 1], pairs[i, 2], pairs[i, 3]
+    for k in range(1, Z.shape[0]):
+        a0, b0 = p00 * a0 + p01 * b0 + Z[k, j], p02 * a0 + p03 * b0 + Z[k, j + 1]
+        Z[k, j] = a0
+        Z[k, j + 1] = b0
+
+
+@numba.njit(cache=True, nogil=True, fastmath=False)
+def modal_recurrence(pairs, reals, Z):  # pragma: no cover - compiled
+    """Step ``z[k] = L z[k-1] + w[k]`` in place, ``L`` block diagonal.
 
     ``L`` has ``P`` 2 x 2 blocks on its diagonal (one per complex pair of
     eigenvalues, acting on the states ``2 i, 2 i + 1``), then ``R`` 1 x 1 blocks
     (the real eigenvalues, acting on the last ``R`` states).
+
+    The blocks are independent, so the rows are stepped pair-major: four pairs
+    at a time through all the steps (then two, then one), their states held in
+    registers. Each step's chain of dependent flops is then one pair's (a
+    multiply and two adds), and the four chains overlap; stepping all pairs
+    step by step instead goes through memory every step and runs 2-4 times
+    slower.
 
     Parameters
     ----------
@@ -53,52 +90,45 @@ def modal_recurrence(pairs, reals, W, U, Ud, start, Z):  # pragma: no cover - co
         Each 2 x 2 block, row by row.
     reals : (R,) float64
         The 1 x 1 blocks.
-    W : (count, n) float64
-        Forcing of each step of the block, ``n = 2 P + R``.
-    U, Ud : (m, N) float64
-        The inputs and their rates; the block starts at step ``start``.
-    start : int
-    Z : (count + 1, n + m or n + 2 m) float64
-        ``Z[0, :n]`` is the state at the block's first step. Written: the states
-        of the next ``count`` steps (``Z[count, :n]`` is the next block's first),
-        and ``u`` (and ``u'`` if there are columns for it) beside the states of
-        the block's steps.
+    Z : (count + 1, n + ...) float64
+        ``Z[0, :n]`` is the state before the first step, ``n = 2 P + R``, and
+        ``Z[k, :n]`` the forcing ``w[k]`` of step ``k``, overwritten with the
+        state ``z[k]``. Further columns (the inputs) are left alone.
     """
     n_pairs = pairs.shape[0]
+    i = 0
+    while i + 4 <= n_pairs:
+        _four_pairs(pairs, i, Z)
+        i += 4
+    if i + 2 <= n_pairs:
+        _two_pairs(pairs, i, Z)
+        i += 2
+    if i < n_pairs:
+        _one_pair(pairs, i, Z)
     base = 2 * n_pairs
-    count = W.shape[0]
-    for k in range(count):
-        z = Z[k]
-        w = W[k]
-        out = Z[k + 1]
-        for i in range(n_pairs):
-            a = z[2 * i]
-            b = z[2 * i + 1]
-            out[2 * i] = pairs[i, 0] * a + pairs[i, 1] * b + w[2 * i]
-            out[2 * i + 1] = pairs[i, 2] * a + pairs[i, 3] * b + w[2 * i + 1]
-        for i in range(reals.shape[0]):
-            out[base + i] = reals[i] * z[base + i] + w[base + i]
-    _copy_inputs(U, Ud, start, count, base + reals.shape[0], Z)
+    for r in range(reals.shape[0]):
+        s = base + r
+        value, factor = Z[0, s], reals[r]
+        for k in range(1, Z.shape[0]):
+            value = factor * value + Z[k, s]
+            Z[k, s] = value
 
 
 @numba.njit(cache=True, nogil=True, fastmath=False)
-def dense_recurrence(Phi, W, U, Ud, start, Z):  # pragma: no cover - compiled
-    """Step one block of ``z[k+1] = Phi z[k] + W[k]``, ``Phi`` dense, into ``[z, u, u']``.
+def dense_recurrence(Phi, Z):  # pragma: no cover - compiled
+    """Step ``z[k] = Phi z[k-1] + w[k]`` in place, ``Phi`` dense.
 
     Parameters as :func:`modal_recurrence`, with ``Phi : (n, n) float64``.
     """
     n = Phi.shape[0]
-    count = W.shape[0]
-    for k in range(count):
-        z = Z[k]
-        w = W[k]
-        out = Z[k + 1]
+    for k in range(1, Z.shape[0]):
+        z = Z[k - 1]
+        out = Z[k]
         for i in range(n):
-            acc = w[i]
+            acc = out[i]
             for j in range(n):
                 acc += Phi[i, j] * z[j]
             out[i] = acc
-    _copy_inputs(U, Ud, start, count, n, Z)
 
 
 @numba.njit(cache=True, nogil=True, parallel=True, fastmath=False)
