@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import logging
 import os
 import shutil
 import tempfile
@@ -189,17 +188,12 @@ def target_1(rows: list[dict], count: int, chunk: int) -> None:
 
 def _timed_run(n: int, spec, warm, warm_values, chunk: int) -> dict:
     """One timed sweep on a warm LocalCluster of ``n`` workers."""
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
-    from ridelab.design._sweep import evaluate_chunk, run_sweep
+    from ridelab.design._sweep import evaluate_chunk, local_cluster, run_sweep
 
-    cluster = LocalCluster(
-        n_workers=n,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-    )
+    # the cluster `ridelab sweep` starts (its Dask settings), kept warm across the timed run
+    cluster = local_cluster(n)
     client = Client(cluster)
     folder = Path(tempfile.mkdtemp(prefix="bench-sweep-"))
     try:

@@ -206,3 +206,24 @@ def test_sigint_then_resume_equals_an_uninterrupted_run(tmp_path, capsys):
         rtol=1e-12,
         atol=0,
     )
+
+
+def test_the_local_cluster_runs_without_the_profiler_and_with_slow_ticks():
+    # the settings reach the worker processes (through their nannies), not only this one
+    import dask
+    from distributed import Client
+
+    from ridelab.design._sweep import _LOCAL_CLUSTER_CONFIG, local_cluster
+
+    def settings():
+        return {key: dask.config.get(key) for key in _LOCAL_CLUSTER_CONFIG}
+
+    cluster = local_cluster(1)
+    try:
+        with Client(cluster) as client:
+            (found,) = client.run(settings).values()
+    finally:
+        cluster.close()
+    assert found == _LOCAL_CLUSTER_CONFIG
+    assert found["distributed.worker.profile.enabled"] is False
+    assert dask.config.get("distributed.worker.profile.enabled") is True  # this process's own

@@ -320,7 +320,9 @@ def _write_part(
         # the workers. The rename alone makes a part whole or absent for any end of this
         # process (SIGINT, SIGKILL); after an OS crash a part may be torn, which resume
         # detects (no Parquet footer) and evaluates again.
-        pq.write_table(table, temporary)
+        # no dictionary encoding: the metrics are floats that never repeat, and trying it
+        # tripled the write's CPU (8.6 against 2.8 ms a part of 2500 designs)
+        pq.write_table(table, temporary, use_dictionary=False)
         os.replace(temporary, target)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
@@ -378,7 +380,7 @@ def _prepare_out(out: Path, spec: SweepSpec, resume: bool) -> tuple[set[int], bo
 
 def _connect(scheduler: str | None, workers: int | None, timeout: float) -> tuple[Any, Any]:
     """Return a ``distributed.Client`` and the ``LocalCluster`` it owns (None for an address)."""
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if scheduler is not None:
         if workers is not None:
@@ -392,14 +394,37 @@ def _connect(scheduler: str | None, workers: int | None, timeout: float) -> tupl
             ) from None
     if workers is not None and workers < 1:
         raise ParameterError("workers", f"{workers}: expected at least 1 worker process")
-    cluster = LocalCluster(
-        n_workers=workers or os.cpu_count() or 1,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        silence_logs=logging.ERROR,
-    )
+    cluster = local_cluster(workers or os.cpu_count() or 1)
     return Client(cluster), cluster
+
+
+def local_cluster(workers: int) -> Any:
+    """Start the ``LocalCluster`` of a sweep: ``workers`` processes of one thread each."""
+    import dask
+    from distributed import LocalCluster
+
+    with dask.config.set(_LOCAL_CLUSTER_CONFIG):
+        return LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+
+
+#: Dask settings of the local cluster (its scheduler, nannies and workers): fewer periodic
+#: callbacks that take CPU and the GIL from the evaluating threads. Dask's defaults suit a
+#: dashboard-watched cluster (a 10 ms statistical profiler in every worker, a 20 ms event-loop
+#: tick and a 100 ms memory poll in every process); there is no dashboard here. On the 2-core
+#: benchmark machine, 2 workers then reached 1.89-1.93x the throughput of 1, where the defaults
+#: gave 1.2-1.9x from run to run (``benchmarks/README.md``).
+_LOCAL_CLUSTER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
 
 
 def run_sweep(
@@ -458,6 +483,10 @@ def run_sweep(
         raise ParameterError("workers", "only for a local cluster, not with synchronous")
     designs = design_table(spec)
     metadata = _metadata(spec)
+    # pyarrow imports pandas on first use: here, not in the first write, while workers compute
+    import pandas  # noqa: F401
+    import pyarrow.parquet  # noqa: F401
+
     written = len(done)
     futures: list[Any] = []
     bar = _progress(progress, spec.n_chunks, written)
