@@ -695,41 +695,40 @@ def lsim_rms_peak(model, time_, road, outputs) -> tuple[np.ndarray, np.ndarray]:
 def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[str, Timing]]:
     """Time each stage of ``ridelab.simulate_batch`` with the private functions."""
     from ridelab.analysis import _simulate as sim
-    from ridelab.analysis._discrete import discretize_foh, displacement_input_form
+    from ridelab.analysis._discrete import stack_displacement_input_forms
     from ridelab.analysis._kernels import LANES, batch_kernel
 
     dt = float(time_[1] - time_[0])
     model = models[0]
-    system = displacement_input_form(model, outputs)
     n_var = len(models)
-
-    def prepare_all():
-        systems, discretes = [], []
-        for mod in models:
-            s = sim._prepare(mod, time_, road, outputs).system
-            systems.append(s)
-            discretes.append(discretize_foh(s.A, s.B, dt))
-        return systems, discretes
-
-    t_prep, (systems, discretes) = measure(prepare_all, max(1, repeats // 2))
-    prepared = sim._prepare(model, time_, road, outputs)
+    t_prepare, prepared = measure(lambda: sim._prepare(model, time_, road, outputs), repeats)
+    labels = prepared.system.outputs
     U, Ud = prepared.elevation, prepared.rate
+    t_stack, stacked = measure(
+        lambda: stack_displacement_input_forms(models, labels), max(1, repeats // 2)
+    )
+    t_eig = measure(lambda: np.linalg.eigvals(stacked["A"]), repeats)[0]
+    t_disc, (Phi_all, F0_all, F1_all) = measure(
+        lambda: sim._discretize_stack(stacked["A"], stacked["B"], dt), repeats
+    )
     n_chunks = -(-n_var // LANES)
+    x0 = np.concatenate([np.zeros((n_var, model.n_dof)), -(stacked["G"] @ U[:, 0])], axis=1)
 
     def chunk_all():
-        x0 = [np.concatenate([np.zeros(model.n_dof), -s.G @ U[:, 0]]) for s in systems]
+        rates = np.concatenate([stacked["Dy"], stacked["Ey"]], axis=2)
         return [
-            sim._chunked([d.Phi for d in discretes], n_chunks),
-            sim._chunked([d.F0 for d in discretes], n_chunks),
-            sim._chunked([d.F1 for d in discretes], n_chunks),
-            sim._chunked([s.Cy for s in systems], n_chunks),
-            sim._chunked([s.Dy for s in systems], n_chunks),
-            sim._chunked([s.Ey for s in systems], n_chunks),
+            sim._chunked(Phi_all, n_chunks),
+            sim._chunked(F0_all, n_chunks),
+            sim._chunked(F1_all, n_chunks),
+            *sim._sparse_rows(stacked["Cy"], n_chunks),
+            *sim._sparse_rows(rates, n_chunks),
             sim._chunked(x0, n_chunks),
         ]
 
     t_chunk, arrays = measure(chunk_all, repeats)
-    p = len(system.outputs)
+    p = len(labels)
+    dense = p * (stacked["Cy"].shape[2] + stacked["Dy"].shape[2] + stacked["Ey"].shape[2])
+    nonzero = arrays[3].shape[1] + arrays[6].shape[1]
     sumsq = np.empty((n_chunks, p, LANES))
     peak = np.empty((n_chunks, p, LANES))
     Y = np.empty((1, 1, 1, LANES))
@@ -745,70 +744,20 @@ def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[st
         t_kernel_busy = measure(kernel, repeats)[0]
         with numba_threads(1):
             t_kernel_busy_1 = measure(kernel, repeats)[0]
-
-    def per_model(fn):
-        return measure(lambda: [fn(mod) for mod in models[:100]], repeats)[0]
-
-    block_n = system.n_states + 2 * model.n_inputs
-    block = np.zeros((block_n, block_n))
-    ns, m = system.n_states, model.n_inputs
-    block[:ns, :ns] = system.A * dt
-    block[:ns, ns : ns + m] = system.B * dt
-    block[ns : ns + m, ns + m :] = np.eye(m)
-
-    def threadpool_context(_):
-        with threadpool_limits(1, user_api="blas"):
-            pass
-
-    controller = threadpoolctl.ThreadpoolController()
-
-    def controller_context(_):
-        with controller.limit(limits=1, user_api="blas"):
-            pass
-
-    # what vectorised preparation would cost: one call over the whole stack
-    blocks = np.broadcast_to(block, (n_var, block_n, block_n)).copy()
-    states_stack = np.broadcast_to(system.A, (n_var, *system.A.shape)).copy()
-    with threadpool_limits(1, user_api="blas"):
-        t_stack_expm = measure(lambda: scipy.linalg.expm(blocks), repeats)[0]
-        t_stack_eig = measure(lambda: np.linalg.eigvals(states_stack), repeats)[0]
-    scale = n_var / 100
-    parts = [
-        ("per-model: check_time_step", per_model(lambda mod: sim.check_time_step(mod, dt))),
+    return [
+        ("_prepare (first model: checks, labels, road)", t_prepare),
+        (f"stack_displacement_input_forms ({n_var} models)", t_stack),
+        (f"np.linalg.eigvals on the ({n_var}, n, n) stack (time-step check)", t_eig),
+        ("_discretize_stack (one batched expm)", t_disc),
         (
-            "per-model: displacement_input_form",
-            per_model(lambda mod: displacement_input_form(mod, outputs)),
+            f"chunk the matrices, output rows by their nonzeros ({nonzero} of {dense} entries)",
+            t_chunk,
         ),
-        (
-            "per-model: discretize_foh",
-            per_model(lambda mod: discretize_foh(system.A, system.B, dt)),
-        ),
-        ("per-model: of which threadpool_limits enter/exit", per_model(threadpool_context)),
-        (
-            "for comparison: one ThreadpoolController's .limit(1) enter/exit",
-            per_model(controller_context),
-        ),
-        ("per-model: of which scipy.linalg.expm", per_model(lambda _: scipy.linalg.expm(block))),
-    ]
-    out = [("prepare + discretise every variant (Python loop)", t_prep)]
-    out += [(f"{name} (x{n_var}, from 100)", _scaled(t, scale)) for name, t in parts]
-    out += [
-        (
-            f"for comparison: scipy.linalg.expm on the ({n_var}, {block_n}, {block_n}) stack",
-            t_stack_expm,
-        ),
-        (
-            f"for comparison: np.linalg.eigvals on the ({n_var}, {system.n_states}, "
-            f"{system.n_states}) stack",
-            t_stack_eig,
-        ),
-        ("chunk the matrices (_chunked x 7)", t_chunk),
         (f"batch_kernel ({threads} numba threads)", t_kernel),
         ("batch_kernel (1 numba thread)", t_kernel_1),
         (f"batch_kernel ({threads} numba threads), other core busy", t_kernel_busy),
         ("batch_kernel (1 numba thread), other core busy", t_kernel_busy_1),
     ]
-    return out
 
 
 def _scaled(t: Timing, factor: float) -> Timing:

@@ -286,3 +286,34 @@ def test_result_writes_csv_and_parquet(tmp_path):
     with pytest.raises(ParameterError, match=r"expected a \.csv or \.parquet"):
         result.write(tmp_path / "r.xlsx")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r.csv", "r.parquet"]
+
+
+@pytest.mark.parametrize("template", TEMPLATE_NAMES)
+def test_batch_equals_one_by_one_on_every_template_and_channel(template):
+    # every channel, so every kind of output row (a state, a few states, a dense acceleration,
+    # road and road-rate feedthroughs) goes through the batch kernel's sparse rows; some
+    # variants have tyre damping and some none, so a row's entries differ between variants
+    base = find(vehicles(template), lambda v: True)
+    corner = "wheel" if template == "quarter-car" else "front"
+    names = [n for n in base.parameters() if n.startswith(corner + ".")]
+    damping, tire = f"{corner}.damping", f"{corner}.tire_damping"
+    variants = [
+        base.with_parameters(
+            {damping: base.parameters()[damping] * (0.6 + 0.1 * i)}
+            | ({tire: 50.0 * i} if tire in names else {})
+        )
+        for i in range(70)
+    ]
+    models = [build_model(v) for v in variants]
+    t = time_grid(1.0, 1e-3)
+    # two tracks for the full car: on one track its roll channels are zero to rounding
+    spec = "iso8608:class=D,seed=3" + (",tracks=correlated" if template == "full-car" else "")
+    road = wheel_inputs(models[0], parse_road(spec), 15.0, t)
+    batch = simulate_batch(models, t, road, store=True)
+    assert batch.channels == models[0].channel_labels
+    for i in (0, 1, 37, 69):
+        single = simulate(models[i], t, road)
+        assert relative_error(batch.outputs[i], single.outputs) < 1e-11
+        np.testing.assert_allclose(
+            batch.peak[i], np.max(np.abs(single.outputs), axis=1), rtol=1e-11, atol=1e-300
+        )

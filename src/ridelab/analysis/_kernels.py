@@ -131,16 +131,32 @@ def dense_recurrence(Phi, Z):  # pragma: no cover - compiled
             out[i] = acc
 
 
-@numba.njit(cache=True, nogil=True, parallel=True, fastmath=False)
-def batch_kernel(Phi, F0, F1, Cy, Dy, Ey, x0, U, Ud, sumsq, peak, Y, store):  # pragma: no cover
+@numba.njit(cache=True, nogil=True, parallel=True, fastmath={"contract"})
+def batch_kernel(
+    Phi, F0, F1, Cv, c_ptr, c_col, Dv, d_ptr, d_col, x0, U, Ud, sumsq, peak, Y, store
+):  # pragma: no cover - compiled
     """Step ``n_chunks * LANES`` variants under one shared input, reducing outputs on the fly.
+
+    The output matrices are passed by their nonzero entries (the union over the variants, row
+    by row, as in CSR): most channels are a few states and inputs (a displacement is one
+    state, a deflection two to four), and only the accelerations are dense rows. The half
+    car's 22 channels have 66 such entries of 264. Multiply-adds are contracted to FMAs (one
+    rounding instead of two, 10-15% faster); the order of the sums is kept.
 
     Parameters
     ----------
     Phi : (c, n, n, LANES)
     F0, F1 : (c, n, m, LANES)
-    Cy : (c, p, n, LANES)
-    Dy, Ey : (c, p, m, LANES)
+    Cv : (c, nnz_c, LANES)
+        The entries of ``Cy``; those of output ``o`` are ``c_ptr[o]:c_ptr[o + 1]``, on the
+        states ``c_col``.
+    c_ptr : (p + 1,) int64
+    c_col : (nnz_c,) int64
+    Dv : (c, nnz_d, LANES)
+        The entries of ``[Dy, Ey]``, on the inputs ``d_col`` (``j < m``: ``u[j]``, else
+        the rate ``u'[j - m]``).
+    d_ptr : (p + 1,) int64
+    d_col : (nnz_d,) int64
     x0 : (c, n, LANES)
     U, Ud : (m, N) shared input and its rate
     sumsq, peak : (c, p, LANES), written: sum of y^2 and max |y|
@@ -150,7 +166,7 @@ def batch_kernel(Phi, F0, F1, Cy, Dy, Ey, x0, U, Ud, sumsq, peak, Y, store):  # 
     n_chunks = Phi.shape[0]
     n = Phi.shape[1]
     m = F0.shape[2]
-    p = Cy.shape[1]
+    p = c_ptr.shape[0] - 1
     N = U.shape[1]
     for c in numba.prange(n_chunks):
         x = np.empty((n, LANES))
@@ -168,14 +184,15 @@ def batch_kernel(Phi, F0, F1, Cy, Dy, Ey, x0, U, Ud, sumsq, peak, Y, store):  # 
             for o in range(p):
                 for v in range(LANES):
                     y[v] = 0.0
-                for j in range(n):
+                for q in range(c_ptr[o], c_ptr[o + 1]):
+                    j = c_col[q]
                     for v in range(LANES):
-                        y[v] += Cy[c, o, j, v] * x[j, v]
-                for j in range(m):
-                    u = U[j, k]
-                    ud = Ud[j, k]
+                        y[v] += Cv[c, q, v] * x[j, v]
+                for q in range(d_ptr[o], d_ptr[o + 1]):
+                    j = d_col[q]
+                    u = U[j, k] if j < m else Ud[j - m, k]
                     for v in range(LANES):
-                        y[v] += Dy[c, o, j, v] * u + Ey[c, o, j, v] * ud
+                        y[v] += Dv[c, q, v] * u
                 for v in range(LANES):
                     sumsq[c, o, v] += y[v] * y[v]
                     a = abs(y[v])

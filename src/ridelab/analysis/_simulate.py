@@ -626,15 +626,16 @@ def simulate_batch(
     Phi = _chunked(Phi_all, n_chunks)
     F0 = _chunked(F0_all, n_chunks)
     F1 = _chunked(F1_all, n_chunks)
-    Cy = _chunked(stacked["Cy"], n_chunks)
-    Dy = _chunked(stacked["Dy"], n_chunks)
-    Ey = _chunked(stacked["Ey"], n_chunks)
+    Cv, c_ptr, c_col = _sparse_rows(stacked["Cy"], n_chunks)
+    Dv, d_ptr, d_col = _sparse_rows(
+        np.concatenate([stacked["Dy"], stacked["Ey"]], axis=2), n_chunks
+    )
     X0 = _chunked(x0, n_chunks)
     p = len(system.outputs)
     sumsq = np.empty((n_chunks, p, LANES))
     peak = np.empty((n_chunks, p, LANES))
     Y = np.empty((n_chunks, p, N, LANES)) if store else np.empty((1, 1, 1, LANES))
-    batch_kernel(Phi, F0, F1, Cy, Dy, Ey, X0, U, Ud, sumsq, peak, Y, store)
+    batch_kernel(Phi, F0, F1, Cv, c_ptr, c_col, Dv, d_ptr, d_col, X0, U, Ud, sumsq, peak, Y, store)
 
     def unchunk(array: FloatArray) -> FloatArray:
         moved = np.moveaxis(array, -1, 1)
@@ -650,6 +651,17 @@ def simulate_batch(
         channels=system.outputs,
         units=system.units,
     )
+
+
+def _sparse_rows(stack: FloatArray, n_chunks: int) -> tuple[FloatArray, NDArray[np.int64], ...]:
+    """Return the entries of a ``(V, p, q)`` stack nonzero in any variant, row by row (CSR).
+
+    Returns the values chunked ``(chunk, nnz, LANES)``, the row pointers ``(p + 1,)`` and the
+    column of each entry ``(nnz,)``.
+    """
+    rows, cols = np.nonzero(np.any(stack != 0.0, axis=0))  # row-major order
+    pointers = np.searchsorted(rows, np.arange(stack.shape[1] + 1)).astype(np.int64)
+    return _chunked(stack[:, rows, cols], n_chunks), pointers, cols.astype(np.int64)
 
 
 def _discretize_stack(A: FloatArray, B: FloatArray, dt: float) -> tuple[FloatArray, ...]:
