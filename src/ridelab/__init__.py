@@ -52,6 +52,7 @@ from .analysis._ride import (
     ride_metrics_time_domain,
     road_response,
 )
+from .analysis._ride_batch import ride_metrics_batch
 from .analysis._simulate import (
     BatchResult,
     RoadInput,
@@ -175,6 +176,7 @@ __all__ = [
     "read_profile_csv",
     "read_vehicle_file",
     "ride_metrics",
+    "ride_metrics_batch",
     "ride_metrics_time_domain",
     "road_frequency_response",
     "road_function",

@@ -485,3 +485,102 @@ def test_batch_slope_from_a_tiny_base_value():
     spectrum = class_spectrum("C")
     batch = ride_metrics_batch(car, parameters, spectrum, [15.0], tracks="independent")
     assert _compare(batch, car, parameters, spectrum, [15.0], tracks="independent") < 1e-9
+
+
+def test_contour_and_carpet_figures_show_the_results_grid(tmp_path, capsys):
+    # the figures draw exactly the table's numbers: each carpet line is one parameter held,
+    # each contour field the metric at the grid's (x, y) pairs, from the results as written
+    spec_file = tmp_path / "grid.toml"
+    spec_file.write_text(SPEC.format(n=4))
+    out = tmp_path / "r.parquet"
+    code, _, err = run_cli(
+        capsys, "sweep", str(spec_file), "--out", str(out), "--scheduler", "synchronous"
+    )
+    assert code == 0, err
+    results = read_results(out)
+    a, v = "C/36kmh/weighted_acceleration_rms", "C/36kmh/suspension_travel_rms.wheel"
+    pivot_a = results.pivot(index="wheel.spring_rate", columns="wheel.damping", values=a)
+    pivot_v = results.pivot(index="wheel.spring_rate", columns="wheel.damping", values=v)
+    xs, ys, grid = grid_values(results, "wheel.damping", "wheel.spring_rate", a)
+    assert np.array_equal(grid, pivot_a.to_numpy())
+    assert np.array_equal(xs, pivot_a.columns) and np.array_equal(ys, pivot_a.index)
+
+    from ridelab.design import carpet_figure, contour_figure
+
+    carpet = carpet_figure(results, "wheel.damping", "wheel.spring_rate", a, v)
+    lines = carpet.axes[0].lines
+    assert len(lines) == 4 + 3  # one per damping value, one per spring rate
+    for i, line in enumerate(lines[:4]):  # constant damping xs[i], over the spring rates
+        assert np.array_equal(line.get_xdata(), pivot_a.to_numpy()[:, i])
+        assert np.array_equal(line.get_ydata(), pivot_v.to_numpy()[:, i])
+    contour = contour_figure(results, "wheel.damping", "wheel.spring_rate", "C/*/weighted*")
+    (filled, _lines) = [c for c in contour.axes[0].collections if hasattr(c, "levels")]
+    worst = np.maximum(
+        pivot_a.to_numpy(),
+        results.pivot(
+            index="wheel.spring_rate", columns="wheel.damping", values=a.replace("36", "72")
+        ).to_numpy(),
+    )  # the pattern's columns: the worst of the two speeds
+    assert filled.levels[0] <= worst.min() < filled.levels[1]
+    assert filled.levels[-2] < worst.max() <= filled.levels[-1]
+    assert contour.axes[0].get_xlabel() == "wheel.damping [N·s/m]"
+
+    # from the command line
+    png, svg = tmp_path / "c.png", tmp_path / "k.svg"
+    code, stdout, err = run_cli(
+        capsys, "contour", str(out), "wheel.damping", "wheel.spring_rate", "C/*/weighted*",
+        "--out", str(png),
+    )  # fmt: skip
+    assert code == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and f"figure: {png}" in stdout
+    code, _, err = run_cli(
+        capsys, "carpet", str(out), "wheel.damping", "wheel.spring_rate", a, v, "--out", str(svg)
+    )
+    assert code == 0, err
+    assert svg.read_text().lstrip().startswith("<?xml")
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["wheel.dampng", "wheel.spring_rate", "C/*/weighted*"], "parameter: 'wheel.dampng' is"),
+        (["wheel.damping", "wheel.spring_rate", "C/*/nothing"], "metric: 'C/*/nothing' matches"),
+        (["wheel.damping", "wheel.spring_rate", "C/*/weighted*", "--levels", "1"], "levels: 1"),
+    ],
+)
+def test_bad_figure_requests_one_line_exit_2_no_file(tmp_path, capsys, args, message):
+    spec_file = tmp_path / "grid.toml"
+    spec_file.write_text(SPEC.format(n=2))
+    out = tmp_path / "r.parquet"
+    assert run_cli(capsys, "sweep", str(spec_file), "--out", str(out), "--scheduler",
+                   "synchronous")[0] == 0  # fmt: skip
+    figure = tmp_path / "f.png"
+    code, _, err = run_cli(capsys, "contour", str(out), *args, "--out", str(figure))
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+    for bad, text in (
+        (tmp_path / "f.jpg", "expected a .png, .svg or .pdf file"),
+        (tmp_path / "none" / "f.png", "does not exist"),
+    ):
+        code, _, err = run_cli(
+            capsys, "contour", str(out), "wheel.damping", "wheel.spring_rate", "C/*/weighted*",
+            "--out", str(bad),
+        )  # fmt: skip
+        assert code == 2 and text in err, err
+    # an LHS sweep is no grid
+    lhs = tmp_path / "lhs.toml"
+    lhs.write_text(
+        SPEC.format(n=2)
+        .replace('method = "grid"', 'method = "lhs"\ncount = 6')
+        .replace(", count = 2", "")
+        .replace(", count = 3", "")
+    )
+    assert run_cli(capsys, "sweep", str(lhs), "--out", str(tmp_path / "l.parquet"),
+                   "--scheduler", "synchronous")[0] == 0  # fmt: skip
+    code, _, err = run_cli(
+        capsys, "carpet", str(tmp_path / "l.parquet"), "wheel.damping", "wheel.spring_rate",
+        "C/36kmh/weighted_acceleration_rms", "C/36kmh/suspension_travel_rms.wheel",
+        "--out", str(figure),
+    )  # fmt: skip
+    assert code == 2 and "one row per (wheel.damping, wheel.spring_rate) pair" in err, err
+    assert not figure.exists() and not list(tmp_path.glob(".*.tmp"))

@@ -19,7 +19,7 @@ from .._errors import RidelabError
 from .._units import SI_SYMBOL
 from ._identify import identify_command
 from ._report import report_command, reproduce_command
-from ._sweep import optimize_command, sweep_command
+from ._sweep import carpet_command, contour_command, optimize_command, sweep_command
 
 app = typer.Typer(
     name="ridelab",
@@ -666,6 +666,8 @@ def comfort_command(
 app.command("identify")(identify_command)
 app.command("sweep")(sweep_command)
 app.command("optimize")(optimize_command)
+app.command("contour")(contour_command)
+app.command("carpet")(carpet_command)
 app.command("report")(report_command)
 app.command("reproduce")(reproduce_command)
 

@@ -1,7 +1,8 @@
-"""``ridelab sweep`` and ``ridelab optimize``: design sweeps on Dask, and optimisation.
+"""``ridelab sweep``, ``optimize``, ``contour`` and ``carpet``: design sweeps and trade-offs.
 
-Thin layers over :func:`ridelab.design._sweep.run_sweep` and
-:func:`ridelab.design._optimize.optimize`. Input errors (a bad spec, a results folder
+Thin layers over :func:`ridelab.design._sweep.run_sweep`,
+:func:`ridelab.design._optimize.optimize` and the figures of
+:mod:`ridelab.design._pareto`. Input errors (a bad spec, a results folder
 that exists, an unreachable scheduler) are :class:`~ridelab.RidelabError`: one line,
 exit code 2, from ``main``, and nothing written. An interrupted sweep (Ctrl-C) keeps the
 chunks it wrote, says how to resume, and exits with code 130.
@@ -11,12 +12,15 @@ from __future__ import annotations
 
 import json
 import sys
-from typing import Annotated
+from collections.abc import Callable
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
 
-__all__ = ["optimize_command", "sweep_command"]
+from .._errors import ParameterError
+
+__all__ = ["carpet_command", "contour_command", "optimize_command", "sweep_command"]
 
 SpecArgument = Annotated[
     str, typer.Argument(help="The sweep spec (.toml; see docs/sweeps.md).", show_default=False)
@@ -68,7 +72,6 @@ def sweep_command(
     """Evaluate every design of a sweep spec on Dask, writing Parquet chunk by chunk."""
     from pathlib import Path
 
-    from .._errors import ParameterError
     from ..design._spec import load_spec
     from ..design._sweep import SweepInterruptedError, read_results, run_sweep
 
@@ -146,3 +149,61 @@ def optimize_command(
     console.print("feasible" if result.feasible else "infeasible: a constraint is not met")
     if not (result.success and result.feasible):
         raise typer.Exit(1)
+
+
+ResultsArgument = Annotated[
+    str,
+    typer.Argument(help="A sweep's results folder (results.parquet).", show_default=False),
+]
+FigureOption = Annotated[
+    str,
+    typer.Option("--out", help="The figure (.png, .svg or .pdf).", show_default=False),
+]
+
+
+def _plot(out: str, draw: Callable[[Any], Any], results: str) -> None:
+    """Check ``out``, read the results, draw and save the figure, say where it is."""
+    from ..design._sweep import read_results
+    from ..plotting import check_figure_path, save_figure
+
+    if not out:
+        raise ParameterError("out", "missing; give --out figure.png")
+    check_figure_path(out)
+    figure = draw(read_results(results))
+    save_figure(figure, out)
+    Console(highlight=False, soft_wrap=True).print(f"figure: {out}")
+
+
+def contour_command(
+    results: ResultsArgument,
+    x: Annotated[str, typer.Argument(help="Parameter on the x axis.", show_default=False)],
+    y: Annotated[str, typer.Argument(help="Parameter on the y axis.", show_default=False)],
+    metric: Annotated[
+        str,
+        typer.Argument(
+            help="Metric column, or a pattern (the worst of its columns).", show_default=False
+        ),
+    ],
+    out: FigureOption = "",
+    levels: Annotated[int, typer.Option("--levels", help="Filled contour levels.")] = 12,
+) -> None:
+    """Contours of a metric over two parameters of a grid sweep."""
+    from ..design._pareto import contour_figure
+
+    if levels < 2:
+        raise ParameterError("levels", f"{levels}: expected at least 2 contour levels")
+    _plot(out, lambda table: contour_figure(table, x, y, metric, levels=levels), results)
+
+
+def carpet_command(
+    results: ResultsArgument,
+    first: Annotated[str, typer.Argument(help="First parameter.", show_default=False)],
+    second: Annotated[str, typer.Argument(help="Second parameter.", show_default=False)],
+    x_metric: Annotated[str, typer.Argument(help="Metric on the x axis.", show_default=False)],
+    y_metric: Annotated[str, typer.Argument(help="Metric on the y axis.", show_default=False)],
+    out: FigureOption = "",
+) -> None:
+    """Carpet plot: two metrics against each other over a grid of two parameters."""
+    from ..design._pareto import carpet_figure
+
+    _plot(out, lambda table: carpet_figure(table, first, second, x_metric, y_metric), results)

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._errors import ParameterError
+from .._errors import ParameterError, did_you_mean
 from ._spec import Constraint, feasible, worst
 
 __all__ = [
@@ -151,7 +151,9 @@ def grid_values(
     """
     for name in (x, y):
         if name not in results.columns:
-            raise ParameterError(name, "is not a column of the results")
+            columns = [str(c) for c in results.columns]
+            hint = did_you_mean(name, columns, n=2, cutoff=0.5)
+            raise ParameterError("parameter", f"{name!r} is not a column of the results{hint}")
     xs, xi = np.unique(results[x].to_numpy(dtype=float), return_inverse=True)
     ys, yi = np.unique(results[y].to_numpy(dtype=float), return_inverse=True)
     if len(results) != xs.size * ys.size or np.unique(xi * ys.size + yi).size != len(results):
@@ -161,6 +163,15 @@ def grid_values(
     values = np.full((ys.size, xs.size), np.nan)
     values[yi, xi] = worst(results, metric)
     return xs, ys, values
+
+
+def _parameter_label(name: str) -> str:
+    """``front.damping [N·s/m]``: a parameter column with its SI unit."""
+    from .._units import SI_SYMBOL
+    from ..models._vehicle import FIELD_UNITS
+
+    unit = FIELD_UNITS.get(name.split(".", 1)[-1], ("", ""))[0]
+    return f"{name} [{SI_SYMBOL.get(unit, unit)}]" if unit else name
 
 
 def contour_figure(results: Any, x: str, y: str, metric: str, *, levels: int = 12) -> Any:
@@ -182,8 +193,8 @@ def contour_figure(results: Any, x: str, y: str, metric: str, *, levels: int = 1
     filled = ax.contourf(xs, ys, values, levels=levels)
     ax.contour(xs, ys, values, levels=levels, colors="k", linewidths=0.4)
     fig.colorbar(filled, ax=ax, label=metric)
-    ax.set_xlabel(f"{x} [SI]")
-    ax.set_ylabel(f"{y} [SI]")
+    ax.set_xlabel(_parameter_label(x))
+    ax.set_ylabel(_parameter_label(y))
     return fig
 
 
@@ -222,5 +233,9 @@ def carpet_figure(results: Any, first: str, second: str, x_metric: str, y_metric
         ax.annotate(f"{value:.4g}", (xv[j, -1], yv[j, -1]), fontsize=7, color="C1")
     ax.set_xlabel(x_metric)
     ax.set_ylabel(y_metric)
-    ax.set_title(f"lines of constant {first} (blue) and {second} (orange)")
+    ax.set_title(
+        f"lines of constant {_parameter_label(first)} (blue) and {_parameter_label(second)} "
+        "(orange)",
+        fontsize=9,
+    )
     return fig
