@@ -23,49 +23,37 @@ FIGURE_FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
 
 
 def check_figure_path(path: str | Path) -> Path:
-    """Return ``path`` if a figure can be written there (suffix, folder), else raise.
+    """Return ``path`` if its suffix is a figure format (``.png``, ``.svg``, ``.pdf``), else raise.
 
     Raises
     ------
     ParameterError
-        For a suffix other than ``.png``, ``.svg`` or ``.pdf``, or a folder that does not
-        exist.
+        For another suffix.
     """
     from ._errors import ParameterError
 
     path = Path(path)
     if path.suffix.lower() not in FIGURE_FORMATS:
         raise ParameterError("out", f"{str(path)!r}: expected a .png, .svg or .pdf file")
-    folder = path.parent if str(path.parent) else Path(".")
-    if not folder.is_dir():
-        raise ParameterError("out", f"{str(path)!r}: the folder {str(folder)!r} does not exist")
     return path
 
 
 def save_figure(figure: Any, path: str | Path) -> Path:
-    """Save a figure in the format of the file's suffix, atomically (temporary file, rename).
+    """Save a figure in the format of the file's suffix, atomically.
 
     Raises
     ------
     ParameterError
-        As :func:`check_figure_path`; nothing is written then.
+        As :func:`check_figure_path` and :func:`ridelab._io.atomic_write`; nothing is
+        written then.
     """
-    import os
-    import tempfile
+    from ._io import atomic_write
 
     path = check_figure_path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    os.close(handle)
-    try:
-        figure.savefig(
-            temporary, format=FIGURE_FORMATS[path.suffix.lower()], dpi=120, bbox_inches="tight"
-        )
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return path
+    kind = FIGURE_FORMATS[path.suffix.lower()]
+    return atomic_write(
+        path, lambda temporary: figure.savefig(temporary, format=kind, dpi=120, bbox_inches="tight")
+    )
 
 
 def _save(figure: Any, path: str | Path | None) -> Any:

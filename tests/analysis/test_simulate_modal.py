@@ -244,3 +244,77 @@ def test_threads_must_be_one_or_two(threads):
     model = build_model(load_vehicle("ctms-bus"))
     with pytest.raises(ParameterError, match=r"threads.*is not 1 or 2"):
         simulate(model, time_grid(1.0, 1e-3), threads=threads)
+
+
+def _simulate_in_child(queue):
+    # in a forked child: the parent's helper thread is not there; a new one must be made
+    import threading
+
+    from ridelab.analysis._simulate import _BLOCK
+
+    model = build_model(load_vehicle("ctms-bus"))
+    t = time_grid(6 * _BLOCK * 1e-3, 1e-3)
+    one = simulate(model, t, q0=np.full(model.n_dof, 0.01), threads=1)
+    two = simulate(model, t, q0=np.full(model.n_dof, 0.01), threads=2)
+    helpers = [th.name for th in threading.enumerate() if th.name.startswith("ridelab-simulate")]
+    queue.put((np.array_equal(one.outputs, two.outputs), len(helpers)))
+
+
+def test_a_forked_child_makes_its_own_helper_thread():
+    import multiprocessing
+
+    from ridelab.analysis._simulate import _BLOCK
+
+    model = build_model(load_vehicle("ctms-bus"))
+    simulate(model, time_grid(6 * _BLOCK * 1e-3, 1e-3), threads=2)  # the parent's helper
+    context = multiprocessing.get_context("fork")
+    queue = context.Queue()
+    child = context.Process(target=_simulate_in_child, args=(queue,))
+    child.start()
+    same, helpers = queue.get(timeout=60)
+    child.join(timeout=60)
+    assert child.exitcode == 0
+    assert same and helpers == 1
+
+
+def test_few_outputs_do_not_keep_every_state():
+    # the default takes the helper thread (which needs the states of every step) only when
+    # the outputs outweigh the states, so a long record of one channel stays small
+    import tracemalloc
+
+    model = build_model(load_vehicle("palli2022-innova"))
+    t = time_grid(200.0, 1e-3)
+    tracemalloc.start()
+    result = simulate(model, t, q0=np.full(model.n_dof, 0.01), outputs=["body.bounce"])
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert result.outputs.nbytes == 8 * t.size
+    assert peak < 3 * result.outputs.nbytes + 2 * t.nbytes
+
+
+def test_overlapping_blas_limits_restore_only_when_the_last_one_leaves():
+    # a simulation in another thread leaves while this one is still inside: BLAS stays at one
+    # thread until this one leaves too, and then gets back what it had
+    import threading
+
+    import threadpoolctl
+
+    from ridelab.analysis._discrete import blas_one_thread
+
+    def blas_threads():
+        info = threadpoolctl.threadpool_info()
+        return [i["num_threads"] for i in info if i["user_api"] == "blas"]
+
+    before = blas_threads()
+
+    def other():
+        with blas_one_thread():
+            pass
+
+    with blas_one_thread():
+        assert set(blas_threads()) == {1}
+        thread = threading.Thread(target=other)
+        thread.start()
+        thread.join(10)
+        assert set(blas_threads()) == {1}  # the other call's end did not restore
+    assert blas_threads() == before

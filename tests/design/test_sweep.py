@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from tests.conftest import run_cli, vehicles
 
 import ridelab
-from ridelab import Body, Corner, Vehicle
+from ridelab import Body, Corner, ParameterError, Vehicle
 from ridelab.analysis._ride_batch import ride_metrics_batch
 from ridelab.design._optimize import optimize
 from ridelab.design._pareto import grid_values, non_dominated, pareto_front
@@ -584,3 +584,14 @@ def test_bad_figure_requests_one_line_exit_2_no_file(tmp_path, capsys, args, mes
     )  # fmt: skip
     assert code == 2 and "one row per (wheel.damping, wheel.spring_rate) pair" in err, err
     assert not figure.exists() and not list(tmp_path.glob(".*.tmp"))
+
+
+def test_a_grid_needs_two_values_of_each_parameter():
+    import pandas as pd
+
+    one = pd.DataFrame({"a": [1.0], "b": [2.0], "m": [3.0]})
+    with pytest.raises(ParameterError, match="at least two values of each of a and b"):
+        grid_values(one, "a", "b", "m")
+    line = pd.DataFrame({"a": [1.0, 2.0], "b": [2.0, 2.0], "m": [3.0, 4.0]})
+    with pytest.raises(ParameterError, match="at least two values"):
+        grid_values(line, "a", "b", "m")

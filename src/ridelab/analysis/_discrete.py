@@ -17,7 +17,9 @@ sampled road *is* piecewise linear between its samples.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -203,6 +205,35 @@ def _blas_controller() -> ThreadpoolController:
     return ThreadpoolController()
 
 
+_BLAS_LOCK = threading.Lock()
+_blas_users = 0
+_blas_limiter: object | None = None
+
+
+@contextmanager
+def blas_one_thread() -> Iterator[None]:
+    """Run BLAS on one thread inside the block (small matrices: more threads only wait).
+
+    The limit is the process's, so overlapping blocks (nested, or in several threads)
+    share one: the first to enter sets it, the last to leave restores what was there.
+    (OpenBLAS does not let a thread other than the main one raise a thread count the main
+    thread lowered, so a block left last by another thread may leave BLAS on one thread.)
+    """
+    global _blas_users, _blas_limiter
+    with _BLAS_LOCK:
+        if _blas_users == 0:
+            _blas_limiter = _blas_controller().limit(limits=1, user_api="blas")
+        _blas_users += 1
+    try:
+        yield
+    finally:
+        with _BLAS_LOCK:
+            _blas_users -= 1
+            if _blas_users == 0 and _blas_limiter is not None:
+                _blas_limiter.restore_original_limits()  # type: ignore[attr-defined]
+                _blas_limiter = None
+
+
 @dataclass(frozen=True, eq=False)
 class DiscreteSystem:
     """First-order-hold discretisation: ``x[k+1] = Phi x[k] + F0 u[k] + F1 u[k+1]``.
@@ -247,7 +278,7 @@ def discretize_foh(A: FloatArray, B: FloatArray, dt: float) -> DiscreteSystem:
     block[:n, n : n + m] = B * dt
     block[n : n + m, n + m :] = np.eye(m)
     # small matrices: BLAS threads only add latency (and stall when the other core is busy)
-    with _blas_controller().limit(limits=1, user_api="blas"):
+    with blas_one_thread():
         E = scipy.linalg.expm(block)
     Phi = E[:n, :n]
     G1 = E[:n, n : n + m]

@@ -51,7 +51,7 @@ from ..models._linear import LinearModel
 from ..roads._random import isotropic_coherence
 from ..roads._wheel_inputs import input_lags
 from ..standards.iso_8608 import RoughnessSpectrum
-from ._discrete import _blas_controller
+from ._discrete import blas_one_thread
 from ._frequency import PoleResidueForm, _second_order_response, pole_residue_form
 
 __all__ = [
@@ -272,7 +272,7 @@ def _road_psd(
             )
     # the products are small: BLAS threads would only add their start-up, and, spinning on
     # after it, slow everything that follows on a busy machine (5x on a full car)
-    with _blas_controller().limit(limits=1, user_api="blas"):
+    with blas_one_thread():
         sums = _delayed_sums(model, form, omega, tau, groups)  # (g, p, K)
     psd = np.abs(sums[0]) ** 2
     if gamma is not None:

@@ -46,7 +46,7 @@ from ..models._structure import Structure
 from ..models._vehicle import Vehicle
 from ..roads._wheel_inputs import input_lags
 from ..standards.iso_8608 import N0, RoughnessSpectrum
-from ._discrete import _blas_controller, stacked_realisation
+from ._discrete import blas_one_thread, stacked_realisation
 from ._frequency import EIGENVECTOR_CONDITION_LIMIT
 from ._ride import (
     _GAUSS_NODES,
@@ -628,7 +628,7 @@ def evaluate_ride(
     if tracks not in TRACKS:
         raise ParameterError("tracks", f"{tracks!r}: expected identical, independent or correlated")
     lookup(weighting)  # an unknown weighting fails here, before any work
-    with _blas_controller().limit(limits=1, user_api="blas"):
+    with blas_one_thread():
         if stacked is None:
             stacked = family.stack(values)
         if forms is None:

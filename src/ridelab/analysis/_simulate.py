@@ -18,7 +18,6 @@ import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -331,10 +330,11 @@ def simulate(
         Channel labels to compute, all if omitted.
     threads
         1: all in the calling thread; 2: a second thread computes the outputs
-        beside the recurrence (about 1.7 times faster on a long record). The
-        default is 2 for records of more than ``4 * 2048`` steps when the process
-        may run on two or more CPUs, else 1. Pass 1 where the caller already keeps
-        every core busy (e.g. one simulation per core).
+        beside the recurrence (the same result, 1.3-1.6 times faster for the half
+        and full car with all channels). The default is 2 for records of more than
+        ``4 * 2048`` steps with at least as many channels as states and inputs, when
+        the process may run on two or more CPUs, else 1. Pass 1 where the caller
+        already keeps every core busy (e.g. one simulation per core).
 
     Returns
     -------
@@ -357,13 +357,13 @@ def simulate(
     >>> round(float(result["body.bounce"][0]), 6)
     0.01
     """
-    from ._discrete import _blas_controller
+    from ._discrete import blas_one_thread
 
     # small matrices and thin products: a second BLAS thread only adds latency (and stalls
     # when the other core is busy), so the whole call runs BLAS on one thread
     if threads is not None and threads not in (1, 2):
         raise ParameterError("threads", f"{threads!r} is not 1 or 2")
-    with _blas_controller().limit(limits=1, user_api="blas"):
+    with blas_one_thread():
         return _simulate(model, time, road, q0, qdot0, outputs, threads)
 
 
@@ -389,7 +389,10 @@ def _simulate(
     # the r' term only where an output has it (accelerations and forces of road-side dampers)
     rate = prepared.rate if road is not None and np.any(system.Ey) else None
     if threads is None:
-        threads = 2 if U.shape[1] > 4 * _BLOCK and _usable_cpus() > 1 else 1
+        # the helper pays when the outputs are most of the work, and then the states it needs
+        # kept (n + m or n + 2 m columns a step) are no larger than the outputs
+        wide = len(system.outputs) >= system.n_states + 2 * model.n_inputs
+        threads = 2 if wide and U.shape[1] > 4 * _BLOCK and _usable_cpus() > 1 else 1
     Y = _step(system, form, x0, U, rate, threads)
     Y.setflags(write=False)
     prepared.time.setflags(write=False)
@@ -429,45 +432,61 @@ def _step(
     G_T = np.ascontiguousarray(G.T)
     block = min(_BLOCK, N)
     n_blocks = -(-N // block)
-    # [w, u, u'] of every step, the forcing w = Gamma u overwritten with the state z in place
-    Z = np.empty((N, G.shape[1]))
     forcing = np.hstack([form.Gamma.T, np.eye(m)])
     z0 = form.initial_state(x0, U[:, 0])
 
-    def recur(b: int) -> None:
+    def fill(b: int, rows: FloatArray) -> None:
+        """Write block ``b``'s ``[w, u, u']`` into ``rows`` (one per step of the block)."""
         start, stop = b * block, min((b + 1) * block, N)
-        np.matmul(U[:, start:stop].T, forcing, out=Z[start:stop, : n + m])
+        np.matmul(U[:, start:stop].T, forcing, out=rows[:, : n + m])
         if rate is not None:
-            Z[start:stop, n + m :] = rate[:, start:stop].T
+            rows[:, n + m :] = rate[:, start:stop].T
         if b == 0:
-            Z[0, :n] = z0
-        rows = Z[max(start - 1, 0) : stop]
+            rows[0, :n] = z0
+
+    def recur(rows: FloatArray) -> None:
+        """Overwrite the forcing of ``rows[1:]`` with the states, from the state ``rows[0]``."""
         if form.modal:
             modal_recurrence(form.pairs, form.reals, rows)
         else:
             dense_recurrence(form.Phi, rows)
 
+    if threads < 2 or n_blocks < 2:
+        # one block of [z, u, u'] at a time, and the state before it in row 0
+        Z = np.empty((block + 1, G.shape[1]))
+        for b in range(n_blocks):
+            start, stop = b * block, min((b + 1) * block, N)
+            rows = Z[1 : stop - start + 1]
+            fill(b, rows)
+            recur(rows if b == 0 else Z[: stop - start + 1])
+            np.matmul(rows, G_T, out=Y[start:stop])
+            Z[0] = Z[stop - start]
+        return Y.T
+    # [z, u, u'] of every step: the helper thread reads blocks behind the recurrence
+    Z = np.empty((N, G.shape[1]))
+
     def output(b: int) -> None:
         start, stop = b * block, min((b + 1) * block, N)
         np.matmul(Z[start:stop], G_T, out=Y[start:stop])
 
-    if threads < 2 or n_blocks < 2:
-        for b in range(n_blocks):
-            recur(b)
-            output(b)
-        return Y.T
     blocks = _Blocks(n_blocks)
-    helper = _helper().submit(blocks.drain_front, output)
+    helper = None
     try:
+        try:
+            helper = _helper().submit(blocks.drain_front, output)
+        except RuntimeError:  # the interpreter is shutting down: no new threads
+            helper = None
         for b in range(n_blocks):
-            recur(b)
+            start, stop = b * block, min((b + 1) * block, N)
+            fill(b, Z[start:stop])
+            recur(Z[max(start - 1, 0) : stop])
             blocks.finished(b)
         while (b := blocks.take_back()) is not None:
             output(b)
     finally:
         blocks.stop()
         # not started (the helper thread is busy with another call): nothing to wait for
-        if not helper.cancel():
+        if helper is not None and not helper.cancel():
             helper.result()
     return Y.T
 
@@ -525,10 +544,25 @@ def _usable_cpus() -> int:
     return os.cpu_count() or 1
 
 
-@lru_cache(maxsize=1)
+_HELPER_LOCK = threading.Lock()
+_helpers: dict[int, ThreadPoolExecutor] = {}
+
+
 def _helper() -> ThreadPoolExecutor:
-    """Return the thread that computes outputs beside the recurrence (made on first use)."""
-    return ThreadPoolExecutor(max_workers=1, thread_name_prefix="ridelab-simulate")
+    """Return the thread that computes outputs beside the recurrence (made on first use).
+
+    One per process: a child forked after a call makes its own (a fork copies the
+    executor but not its thread).
+    """
+    pid = os.getpid()
+    with _HELPER_LOCK:
+        executor = _helpers.get(pid)
+        if executor is None:
+            _helpers.clear()
+            executor = _helpers[pid] = ThreadPoolExecutor(
+                max_workers=1, thread_name_prefix="ridelab-simulate"
+            )
+        return executor
 
 
 @dataclass(frozen=True, eq=False)
@@ -653,7 +687,9 @@ def simulate_batch(
     )
 
 
-def _sparse_rows(stack: FloatArray, n_chunks: int) -> tuple[FloatArray, NDArray[np.int64], ...]:
+def _sparse_rows(
+    stack: FloatArray, n_chunks: int
+) -> tuple[FloatArray, NDArray[np.int64], NDArray[np.int64]]:
     """Return the entries of a ``(V, p, q)`` stack nonzero in any variant, row by row (CSR).
 
     Returns the values chunked ``(chunk, nnz, LANES)``, the row pointers ``(p + 1,)`` and the
@@ -668,14 +704,14 @@ def _discretize_stack(A: FloatArray, B: FloatArray, dt: float) -> tuple[FloatArr
     """First-order-hold discretisation of a stack of systems (one batched ``expm``)."""
     import scipy.linalg
 
-    from ._discrete import _blas_controller
+    from ._discrete import blas_one_thread
 
     V, n, m = B.shape
     block = np.zeros((V, n + 2 * m, n + 2 * m))
     block[:, :n, :n] = A * dt
     block[:, :n, n : n + m] = B * dt
     block[:, n : n + m, n + m :] = np.eye(m)
-    with _blas_controller().limit(limits=1, user_api="blas"):
+    with blas_one_thread():
         E = scipy.linalg.expm(block)
     G1, G2 = E[:, :n, n : n + m], E[:, :n, n + m :]
     return E[:, :n, :n], G1 - G2, G2

@@ -156,6 +156,10 @@ def grid_values(
             raise ParameterError("parameter", f"{name!r} is not a column of the results{hint}")
     xs, xi = np.unique(results[x].to_numpy(dtype=float), return_inverse=True)
     ys, yi = np.unique(results[y].to_numpy(dtype=float), return_inverse=True)
+    if xs.size < 2 or ys.size < 2:
+        raise ParameterError(
+            "results", f"expected at least two values of each of {x} and {y}, a grid over them"
+        )
     if len(results) != xs.size * ys.size or np.unique(xi * ys.size + yi).size != len(results):
         raise ParameterError(
             "results", f"expected one row per ({x}, {y}) pair of a grid; select the rows first"

@@ -32,7 +32,6 @@ from __future__ import annotations
 import json
 import logging
 import os
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -311,23 +310,19 @@ def _write_part(
     import pyarrow as pa
     import pyarrow.parquet as pq
 
+    from .._io import atomic_write
+
     table = pa.table(columns).replace_schema_metadata(metadata)
-    target = out / _PART.format(chunk)
-    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=out)
-    os.close(handle)
-    try:
-        # No fsync: it costs the writing process about 20 ms of CPU a part here, taken from
-        # the workers. The rename alone makes a part whole or absent for any end of this
-        # process (SIGINT, SIGKILL); after an OS crash a part may be torn, which resume
-        # detects (no Parquet footer) and evaluates again.
-        # no dictionary encoding: the metrics are floats that never repeat, and trying it
-        # tripled the write's CPU (8.6 against 2.8 ms a part of 2500 designs)
-        pq.write_table(table, temporary, use_dictionary=False)
-        os.replace(temporary, target)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return target
+    # No fsync: it costs the writing process about 20 ms of CPU a part here, taken from the
+    # workers. The rename alone makes a part whole or absent for any end of this process
+    # (SIGINT, SIGKILL); after an OS crash a part may be torn, which resume detects (no
+    # Parquet footer) and evaluates again. No dictionary encoding: the metrics are floats
+    # that never repeat, and trying it tripled the write's CPU (8.6 against 2.8 ms a part of
+    # 2500 designs).
+    return atomic_write(
+        out / _PART.format(chunk),
+        lambda temporary: pq.write_table(table, temporary, use_dictionary=False),
+    )
 
 
 def _written(out: Path, spec: SweepSpec) -> set[int]:
@@ -417,8 +412,8 @@ def local_cluster(workers: int) -> Any:
 #: callbacks that take CPU and the GIL from the evaluating threads. Dask's defaults suit a
 #: dashboard-watched cluster (a 10 ms statistical profiler in every worker, a 20 ms event-loop
 #: tick and a 100 ms memory poll in every process); there is no dashboard here. On the 2-core
-#: benchmark machine, 2 workers then reached 1.89-1.93x the throughput of 1, where the defaults
-#: gave 1.2-1.9x from run to run (``benchmarks/README.md``).
+#: benchmark machine, the defaults' slow rounds (workers waiting, not working) went away, and
+#: 2 workers gave 1.74-1.82x the throughput of 1 (``benchmarks/README.md``).
 _LOCAL_CLUSTER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from .._errors import ParameterError
+from .._io import umask
 from .._units import SI_SYMBOL
 from ._data import ReportData
 
@@ -276,7 +277,7 @@ def write_report(
     parent = out.parent if str(out.parent) else Path(".")
     work = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=parent))
     try:
-        work.chmod(0o777 & ~_umask())  # mkdtemp makes it private; a report folder is not
+        work.chmod(0o777 & ~umask())  # mkdtemp makes it private; a report folder is not
         step("figures")
         figures = report_figures(data)
         extra_captions: dict[str, str] = {}
@@ -318,12 +319,6 @@ def write_report(
         tuple(out / p for p in written),
         tuple(out / p for p in extra_files),
     )
-
-
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
 
 
 def _swap(work: Path, out: Path) -> None:
