@@ -142,6 +142,16 @@ speeds = ["36 km/h", "72 km/h"]
 """
 
 
+def sampled_spec(method: str, count: int) -> str:
+    """SPEC with ``count`` designs drawn by ``method`` instead of the grid."""
+    return (
+        SPEC.format(n=5)
+        .replace('method = "grid"', f'method = "{method}"\ncount = {count}')
+        .replace(", count = 5", "")
+        .replace(", count = 3", "")
+    )
+
+
 def test_spec_designs_ids_and_columns():
     spec = parse_spec(SPEC.format(n=5))
     values = design_table(spec)
@@ -323,12 +333,7 @@ def test_bad_specs_one_line_exit_2_nothing_written(tmp_path, capsys, change, mes
 
 def test_zero_designs_and_bad_options(tmp_path, capsys):
     spec = tmp_path / "spec.toml"
-    spec.write_text(
-        SPEC.format(n=5)
-        .replace('method = "grid"', 'method = "random"\ncount = 0')
-        .replace(", count = 5", "")
-        .replace(", count = 3", "")
-    )
+    spec.write_text(sampled_spec("random", 0))
     code, _, stderr = run_cli(capsys, "sweep", str(spec), "--out", str(tmp_path / "r.parquet"))
     assert code == 2 and "sampling.count: 0: expected at least 1 design" in stderr
     spec.write_text(SPEC.format(n=5))
@@ -569,12 +574,7 @@ def test_bad_figure_requests_one_line_exit_2_no_file(tmp_path, capsys, args, mes
         assert code == 2 and text in err, err
     # an LHS sweep is no grid
     lhs = tmp_path / "lhs.toml"
-    lhs.write_text(
-        SPEC.format(n=2)
-        .replace('method = "grid"', 'method = "lhs"\ncount = 6')
-        .replace(", count = 2", "")
-        .replace(", count = 3", "")
-    )
+    lhs.write_text(sampled_spec("lhs", 6))
     assert run_cli(capsys, "sweep", str(lhs), "--out", str(tmp_path / "l.parquet"),
                    "--scheduler", "synchronous")[0] == 0  # fmt: skip
     code, _, err = run_cli(
