@@ -129,13 +129,23 @@ def stack_displacement_input_forms(
     K = np.stack([m.K for m in models])
     Kr = np.stack([m.Kr for m in models])
     Cr = np.stack([m.Cr for m in models])
-    # each model's channels looked up once (by label), not once per row and field
+    # each model's channels looked up once (by label), and every row of every model joined in
+    # one concatenation (a nested np.array per field took twice as long for 1000 models)
     chosen = [_channels(m, outputs) for m in models]
+    n, m = models[0].n_dof, models[0].n_inputs
+    flat = np.concatenate(
+        [
+            row
+            for channels in chosen
+            for c in channels
+            for row in (c.displacement, c.velocity, c.acceleration, c.road, c.road_rate)
+        ]
+        or [np.zeros(0)]
+    ).reshape(len(models), len(outputs), 3 * n + 2 * m)
+    edges = np.cumsum([0, n, n, n, m, m])
     rows = {
-        name: np.array(
-            [[getattr(channel, name) for channel in channels] for channels in chosen]
-        ).reshape(len(models), len(outputs), -1)
-        for name in ("displacement", "velocity", "acceleration", "road", "road_rate")
+        name: flat[:, :, edges[i] : edges[i + 1]]
+        for i, name in enumerate(("displacement", "velocity", "acceleration", "road", "road_rate"))
     }
     return stacked_realisation(
         M,
