@@ -695,7 +695,7 @@ def lsim_rms_peak(model, time_, road, outputs) -> tuple[np.ndarray, np.ndarray]:
 def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[str, Timing]]:
     """Time each stage of ``ridelab.simulate_batch`` with the private functions."""
     from ridelab.analysis import _simulate as sim
-    from ridelab.analysis._discrete import stack_displacement_input_forms
+    from ridelab.analysis._discrete import foh_matrices, stack_displacement_input_forms
     from ridelab.analysis._kernels import LANES, batch_kernel
 
     dt = float(time_[1] - time_[0])
@@ -709,7 +709,7 @@ def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[st
     )
     t_eig = measure(lambda: np.linalg.eigvals(stacked["A"]), repeats)[0]
     t_disc, (Phi_all, F0_all, F1_all) = measure(
-        lambda: sim._discretize_stack(stacked["A"], stacked["B"], dt), repeats
+        lambda: foh_matrices(stacked["A"], stacked["B"], dt), repeats
     )
     n_chunks = -(-n_var // LANES)
     x0 = np.concatenate([np.zeros((n_var, model.n_dof)), -(stacked["G"] @ U[:, 0])], axis=1)
@@ -748,7 +748,7 @@ def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[st
         ("_prepare (first model: checks, labels, road)", t_prepare),
         (f"stack_displacement_input_forms ({n_var} models)", t_stack),
         (f"np.linalg.eigvals on the ({n_var}, n, n) stack (time-step check)", t_eig),
-        ("_discretize_stack (one batched expm)", t_disc),
+        ("foh_matrices of the stack (one batched expm)", t_disc),
         (
             f"chunk the matrices, output rows by their nonzeros ({nonzero} of {dense} entries)",
             t_chunk,

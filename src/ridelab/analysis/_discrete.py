@@ -36,6 +36,7 @@ __all__ = [
     "Recurrence",
     "discretize_foh",
     "displacement_input_form",
+    "foh_matrices",
     "recurrence_form",
     "stack_displacement_input_forms",
 ]
@@ -282,18 +283,26 @@ def discretize_foh(A: FloatArray, B: FloatArray, dt: float) -> DiscreteSystem:
     -------
     DiscreteSystem
     """
-    n, m = B.shape
-    block = np.zeros((n + 2 * m, n + 2 * m))
-    block[:n, :n] = A * dt
-    block[:n, n : n + m] = B * dt
-    block[n : n + m, n + m :] = np.eye(m)
+    Phi, F0, F1 = foh_matrices(A, B, dt)
+    return DiscreteSystem(Phi=Phi.copy(), F0=F0, F1=F1.copy(), dt=float(dt))
+
+
+def foh_matrices(A: FloatArray, B: FloatArray, dt: float) -> tuple[FloatArray, ...]:
+    """Return ``Phi, F0, F1`` of :func:`discretize_foh` for one system or a stack of them.
+
+    ``A`` is ``(..., n, n)`` and ``B`` ``(..., n, m)``; a stack takes one batched ``expm``.
+    ``Phi`` and ``F1`` are views of the exponential.
+    """
+    *stack, n, m = B.shape
+    block = np.zeros((*stack, n + 2 * m, n + 2 * m))
+    block[..., :n, :n] = A * dt
+    block[..., :n, n : n + m] = B * dt
+    block[..., n : n + m, n + m :] = np.eye(m)
     # small matrices: BLAS threads only add latency (and stall when the other core is busy)
     with blas_one_thread():
         E = scipy.linalg.expm(block)
-    Phi = E[:n, :n]
-    G1 = E[:n, n : n + m]
-    G2 = E[:n, n + m :]
-    return DiscreteSystem(Phi=Phi.copy(), F0=G1 - G2, F1=G2.copy(), dt=float(dt))
+    G1, G2 = E[..., :n, n : n + m], E[..., :n, n + m :]
+    return E[..., :n, :n], G1 - G2, G2
 
 
 #: Largest condition number of the modal basis for which :func:`recurrence_form` steps in

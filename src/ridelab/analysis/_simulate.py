@@ -29,8 +29,10 @@ from ..models._linear import LinearModel
 from ._discrete import (
     DisplacementInputSystem,
     Recurrence,
+    blas_one_thread,
     discretize_foh,
     displacement_input_form,
+    foh_matrices,
     recurrence_form,
     stack_displacement_input_forms,
 )
@@ -357,8 +359,6 @@ def simulate(
     >>> round(float(result["body.bounce"][0]), 6)
     0.01
     """
-    from ._discrete import blas_one_thread
-
     # small matrices and thin products: a second BLAS thread only adds latency (and stalls
     # when the other core is busy), so the whole call runs BLAS on one thread
     if threads is not None and threads not in (1, 2):
@@ -435,9 +435,13 @@ def _step(
     forcing = np.hstack([form.Gamma.T, np.eye(m)])
     z0 = form.initial_state(x0, U[:, 0])
 
+    def span(b: int) -> tuple[int, int]:
+        """First and one-past-last step of block ``b``."""
+        return b * block, min((b + 1) * block, N)
+
     def fill(b: int, rows: FloatArray) -> None:
         """Write block ``b``'s ``[w, u, u']`` into ``rows`` (one per step of the block)."""
-        start, stop = b * block, min((b + 1) * block, N)
+        start, stop = span(b)
         np.matmul(U[:, start:stop].T, forcing, out=rows[:, : n + m])
         if rate is not None:
             rows[:, n + m :] = rate[:, start:stop].T
@@ -455,7 +459,7 @@ def _step(
         # one block of [z, u, u'] at a time, and the state before it in row 0
         Z = np.empty((block + 1, G.shape[1]))
         for b in range(n_blocks):
-            start, stop = b * block, min((b + 1) * block, N)
+            start, stop = span(b)
             rows = Z[1 : stop - start + 1]
             fill(b, rows)
             recur(rows if b == 0 else Z[: stop - start + 1])
@@ -466,7 +470,7 @@ def _step(
     Z = np.empty((N, G.shape[1]))
 
     def output(b: int) -> None:
-        start, stop = b * block, min((b + 1) * block, N)
+        start, stop = span(b)
         np.matmul(Z[start:stop], G_T, out=Y[start:stop])
 
     blocks = _Blocks(n_blocks)
@@ -475,9 +479,9 @@ def _step(
         try:
             helper = _helper().submit(blocks.drain_front, output)
         except RuntimeError:  # the interpreter is shutting down: no new threads
-            helper = None
+            pass
         for b in range(n_blocks):
-            start, stop = b * block, min((b + 1) * block, N)
+            start, stop = span(b)
             fill(b, Z[start:stop])
             recur(Z[max(start - 1, 0) : stop])
             blocks.finished(b)
@@ -650,7 +654,7 @@ def simulate_batch(
     U, Ud = prepared.elevation, prepared.rate
     stacked = stack_displacement_input_forms(models, system.outputs)
     _check_omega(float(np.max(np.abs(np.linalg.eigvals(stacked["A"])))), dt)
-    Phi_all, F0_all, F1_all = _discretize_stack(stacked["A"], stacked["B"], dt)
+    Phi_all, F0_all, F1_all = foh_matrices(stacked["A"], stacked["B"], dt)
     n_var, n, N = len(models), first.n_dof, time_array.size
     q_init = (
         np.zeros((n_var, n)) if q0 is None else np.broadcast_to(np.asarray(q0, float), (n_var, n))
@@ -698,20 +702,3 @@ def _sparse_rows(
     rows, cols = np.nonzero(np.any(stack != 0.0, axis=0))  # row-major order
     pointers = np.searchsorted(rows, np.arange(stack.shape[1] + 1)).astype(np.int64)
     return _chunked(stack[:, rows, cols], n_chunks), pointers, cols.astype(np.int64)
-
-
-def _discretize_stack(A: FloatArray, B: FloatArray, dt: float) -> tuple[FloatArray, ...]:
-    """First-order-hold discretisation of a stack of systems (one batched ``expm``)."""
-    import scipy.linalg
-
-    from ._discrete import blas_one_thread
-
-    V, n, m = B.shape
-    block = np.zeros((V, n + 2 * m, n + 2 * m))
-    block[:, :n, :n] = A * dt
-    block[:, :n, n : n + m] = B * dt
-    block[:, n : n + m, n + m :] = np.eye(m)
-    with blas_one_thread():
-        E = scipy.linalg.expm(block)
-    G1, G2 = E[:, :n, n : n + m], E[:, :n, n + m :]
-    return E[:, :n, :n], G1 - G2, G2

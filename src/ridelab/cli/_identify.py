@@ -111,9 +111,10 @@ def identify_command(
 ) -> None:
     """Identify vehicle parameters from measured eigenvalues, modes or FRF points."""
     from .._units import SI_SYMBOL
-    from ..design._identify import identify, unit_of
+    from ..design._identify import identify
     from ..design._measured import read_modal_data
     from ..models._files import load_vehicle
+    from ..models._vehicle import unit_of
 
     if not unknown:
         raise ParameterError("unknown", "missing; give --unknown NAME[:LOW:HIGH], e.g. body.mass")

@@ -125,7 +125,7 @@ def optimize_command(
     from .._units import SI_SYMBOL
     from ..design._optimize import optimize
     from ..design._spec import load_spec
-    from ..models._vehicle import FIELD_UNITS
+    from ..models._vehicle import unit_of
 
     sweep = load_spec(spec)
     result = optimize(sweep, method=method)
@@ -141,7 +141,7 @@ def optimize_command(
         f"{result.evaluations} batch evaluations"
     )
     for name, value in result.parameters.items():
-        unit = FIELD_UNITS.get(name.split(".", 1)[-1], ("", ""))[0]
+        unit = unit_of(name)
         console.print(f"  {name} = {value:.6g} {SI_SYMBOL.get(unit, unit)}".rstrip())
     console.print(f"{result.objective_name} = {result.objective:.6g}")
     for name, value in result.constraints.items():

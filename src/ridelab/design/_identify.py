@@ -71,7 +71,7 @@ from .._errors import ModelError, ParameterError, did_you_mean
 from .._units import SI_SYMBOL, format_si
 from ..models._linear import LinearModel
 from ..models._templates import build_model
-from ..models._vehicle import FIELD_UNITS, Vehicle
+from ..models._vehicle import Vehicle, unit_of
 from ._measured import Datum, Eigenvalue, FrfPoint, Mode
 
 __all__ = [
@@ -94,11 +94,6 @@ DEFAULT_RANGE_FACTOR = 10.0
 #: Smallest singular value of the Jacobian, relative to the largest, below which the
 #: unknowns are not separately determined by the data.
 RANK_TOLERANCE = 1e-8
-
-
-def unit_of(name: str) -> str:
-    """Return the SI unit of a dotted parameter name, e.g. ``"N/m"`` for ``front.spring_rate``."""
-    return FIELD_UNITS.get(name.split(".", 1)[-1], ("", ""))[0]
 
 
 @dataclass(frozen=True)

@@ -172,9 +172,9 @@ def grid_values(
 def _parameter_label(name: str) -> str:
     """``front.damping [N·s/m]``: a parameter column with its SI unit."""
     from .._units import SI_SYMBOL
-    from ..models._vehicle import FIELD_UNITS
+    from ..models._vehicle import unit_of
 
-    unit = FIELD_UNITS.get(name.split(".", 1)[-1], ("", ""))[0]
+    unit = unit_of(name)
     return f"{name} [{SI_SYMBOL.get(unit, unit)}]" if unit else name
 
 

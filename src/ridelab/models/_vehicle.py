@@ -52,6 +52,11 @@ FIELD_UNITS: dict[str, tuple[str, str]] = {
 }
 
 
+def unit_of(name: str) -> str:
+    """Return the SI unit of a dotted parameter name, e.g. ``"N/m"`` for ``front.spring_rate``."""
+    return FIELD_UNITS.get(name.split(".", 1)[-1], ("", ""))[0]
+
+
 def _check(obj: Any) -> None:
     """Coerce a dataclass's numeric fields to float and check their constraints."""
     for f in fields(obj):

@@ -221,7 +221,7 @@ class Reproduction:
     @property
     def identification_rows(self) -> tuple[_IdentificationRow, ...]:
         """The fitted m and J with their standard errors and bounds."""
-        from ..design._identify import unit_of
+        from ..models._vehicle import unit_of
 
         fit = self.identification
         return tuple(
