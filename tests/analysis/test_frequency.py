@@ -221,3 +221,24 @@ def test_batch_frequency_response_equals_one_by_one():
     for i in (0, 4, 8):
         single = frequency_response(models[i], omega, outputs).H
         np.testing.assert_allclose(H[i], single, rtol=1e-11, atol=1e-12 * np.abs(single).max())
+
+
+def test_batch_frequency_response_of_models_with_other_channels():
+    # a model with an extra channel takes its own channel lookup; the rest share one
+    from ridelab import ModelError, frequency_response_batch
+    from ridelab.models._linear import make_channel
+
+    base = load_vehicle("ctms-bus")
+    models = [
+        build_model(base.with_parameters({"wheel.damping": 200.0 + 100 * i})) for i in range(3)
+    ]
+    extra = make_channel("spread", "m", models[1].n_dof, models[1].n_inputs, displacement=[1, -1])
+    models[1] = models[1].with_channels([extra])
+    omega = np.geomspace(0.5, 200.0, 40)
+    outputs = ["wheel.tire_force", "body.bounce_acceleration"]
+    H = frequency_response_batch(models, omega, outputs)
+    for i in range(3):
+        single = frequency_response(models[i], omega, outputs).H
+        np.testing.assert_allclose(H[i], single, rtol=1e-11, atol=1e-12 * np.abs(single).max())
+    with pytest.raises(ModelError, match="unknown channel 'spread'"):
+        frequency_response_batch(models[::-1], omega, ["spread"])

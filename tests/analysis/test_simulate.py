@@ -317,3 +317,17 @@ def test_batch_equals_one_by_one_on_every_template_and_channel(template):
         np.testing.assert_allclose(
             batch.peak[i], np.max(np.abs(single.outputs), axis=1), rtol=1e-11, atol=1e-300
         )
+
+
+def test_batch_of_different_structures_is_rejected():
+    from ridelab import ModelError
+    from ridelab.models._linear import make_channel
+
+    bus = build_model(load_vehicle("ctms-bus"))
+    t = time_grid(0.1, 1e-3)
+    extra = make_channel("spread", "m", bus.n_dof, bus.n_inputs, displacement=[1, -1])
+    for other in (build_model(load_vehicle("palli2022-innova")), bus.with_channels([extra])):
+        with pytest.raises(ModelError, match="same coordinates, inputs and channels"):
+            simulate_batch([bus, other], t)
+    with pytest.raises(ParameterError, match="models: the batch is empty"):
+        simulate_batch([], t)

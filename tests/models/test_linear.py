@@ -119,3 +119,27 @@ def test_control_export_of_a_template_keeps_dotted_labels_readable():
     sys = ss.to_control()
     assert sys.output_labels == ["body/bounce_acceleration"]
     assert sys.input_labels == ["wheel/road", "wheel/road_rate"]
+
+
+def test_channel_matrix_holds_every_channel_row_in_order():
+    base = two_mass_chain()
+    extra = make_channel("spread", "m", 2, 1, displacement=[1.0, -1.0], road_rate=[0.5])
+    model = base.with_channels([extra])
+    assert model.channel_labels == (*base.channel_labels, "spread")
+    assert model.channel_matrix.shape == (len(model.channels), 3 * 2 + 2 * 1)
+    for row, channel in zip(model.channel_matrix, model.channels, strict=True):
+        np.testing.assert_array_equal(
+            row,
+            np.concatenate(
+                [
+                    channel.displacement,
+                    channel.velocity,
+                    channel.acceleration,
+                    channel.road,
+                    channel.road_rate,
+                ]
+            ),
+        )
+    np.testing.assert_array_equal(model.channel_matrix[-1], [1, -1, 0, 0, 0, 0, 0, 0.5])
+    with pytest.raises(ValueError):
+        model.channel_matrix[0, 0] = 1.0

@@ -125,24 +125,20 @@ def stack_displacement_input_forms(
     dict
         ``A, B, Cy, Dy, Ey, G`` (module notes), each ``(n_models, ...)``.
     """
+    first = models[0]
+    chosen = _channel_indices(first, outputs)
+    if all(model.channel_labels == first.channel_labels for model in models):
+        flat = np.stack([model.channel_matrix for model in models])[:, chosen]
+    else:  # models with other channels: each its own lookup
+        flat = np.stack(
+            [model.channel_matrix[_channel_indices(model, outputs)] for model in models]
+        )
     M = np.stack([m.M for m in models])
     C = np.stack([m.C for m in models])
     K = np.stack([m.K for m in models])
     Kr = np.stack([m.Kr for m in models])
     Cr = np.stack([m.Cr for m in models])
-    # each model's channels looked up once (by label), and every row of every model joined in
-    # one concatenation (a nested np.array per field took twice as long for 1000 models)
-    chosen = [_channels(m, outputs) for m in models]
-    n, m = models[0].n_dof, models[0].n_inputs
-    flat = np.concatenate(
-        [
-            row
-            for channels in chosen
-            for c in channels
-            for row in (c.displacement, c.velocity, c.acceleration, c.road, c.road_rate)
-        ]
-        or [np.zeros(0)]
-    ).reshape(len(models), len(outputs), 3 * n + 2 * m)
+    n, m = first.n_dof, first.n_inputs
     edges = np.cumsum([0, n, n, n, m, m])
     rows = {
         name: flat[:, :, edges[i] : edges[i + 1]]
@@ -199,15 +195,13 @@ def stacked_realisation(
     return {"A": A, "B": np.concatenate([G, H], axis=1), "Cy": Cy, "Dy": Dy, "Ey": Ey, "G": G}
 
 
-def _channels(model: LinearModel, labels: Sequence[str]) -> list:
-    """Return the model's channels called ``labels``, in that order.
+def _channel_indices(model: LinearModel, labels: Sequence[str]) -> list[int]:
+    """Return the positions of the channels called ``labels`` in ``model.channels``.
 
     An unknown label goes to ``model.channel``, which raises with a suggestion.
     """
-    by_label: dict[str, object] = {}
-    for channel in model.channels:
-        by_label.setdefault(channel.label, channel)  # the first of a label, as model.channel
-    return [by_label[label] if label in by_label else model.channel(label) for label in labels]
+    index = {label: i for i, label in enumerate(model.channel_labels)}
+    return [index[label] if label in index else model.channel(label) for label in labels]
 
 
 @lru_cache(maxsize=1)

@@ -638,12 +638,11 @@ def simulate_batch(
     if not models:
         raise ParameterError("models", "the batch is empty")
     first = models[0]
-    labels = first.channel_labels
     for model in models[1:]:
         if (
             model.coordinates != first.coordinates
             or model.inputs != first.inputs
-            or model.channel_labels != labels
+            or model.channel_labels != first.channel_labels
         ):
             raise ModelError(
                 "every model of a batch needs the same coordinates, inputs and channels"

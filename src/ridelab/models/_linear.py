@@ -308,6 +308,11 @@ class LinearModel:
         Where each road input acts, ``(x, y)`` [m] from the centre of mass (x
         forward, y left), for computing wheel inputs from a road profile; empty
         when unknown.
+    channel_labels
+        Derived: the labels of ``channels``, in order.
+    channel_matrix
+        Derived, read-only: the rows ``[Dq, Dv, Da, Er, Erd]`` of every channel side by
+        side, shape ``(n_channels, 3 n_dof + 2 n_inputs)``, in the order of ``channels``.
     """
 
     name: str
@@ -324,6 +329,8 @@ class LinearModel:
     elements: tuple[Element, ...] = field(default=())
     channels: tuple[Channel, ...] = field(default=())
     input_positions: tuple[tuple[float, float], ...] = field(default=())
+    channel_labels: tuple[str, ...] = field(init=False, repr=False)
+    channel_matrix: FloatArray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         n, m = len(self.coordinates), len(self.inputs)
@@ -339,9 +346,11 @@ class LinearModel:
         _check_symmetric(self.M, "mass", definite=True)
         _check_symmetric(self.C, "damping", definite=False)
         _check_symmetric(self.K, "stiffness", definite=False)
-        labels = [channel.label for channel in self.channels]
+        labels = tuple(channel.label for channel in self.channels)
         if len(set(labels)) != len(labels):
             raise ModelError("channel labels must be unique")
+        object.__setattr__(self, "channel_labels", labels)
+        rows = []
         for channel in self.channels:
             for row, size in (
                 (channel.displacement, n),
@@ -352,6 +361,12 @@ class LinearModel:
             ):
                 if row.shape != (size,):
                     raise ModelError(f"channel {channel.label}: rows do not match the model")
+                rows.append(row)
+        # every channel's rows side by side, once: a batch of models stacks these matrices
+        # instead of thousands of small rows
+        matrix = np.concatenate(rows or [np.zeros(0)]).reshape(len(self.channels), 3 * n + 2 * m)
+        matrix.setflags(write=False)
+        object.__setattr__(self, "channel_matrix", matrix)
 
     @property
     def n_dof(self) -> int:
@@ -362,11 +377,6 @@ class LinearModel:
     def n_inputs(self) -> int:
         """Number of road inputs."""
         return len(self.inputs)
-
-    @property
-    def channel_labels(self) -> tuple[str, ...]:
-        """Labels of every output channel."""
-        return tuple(channel.label for channel in self.channels)
 
     def channel(self, label: str) -> Channel:
         """Return the channel called ``label``.
