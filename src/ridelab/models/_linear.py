@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any, Literal
 
 import numpy as np
@@ -52,7 +53,7 @@ def _frozen(values: ArrayLike, shape: tuple[int, ...], what: str) -> FloatArray:
     array = np.array(values, dtype=float)
     if array.shape != shape:
         raise ModelError(f"{what}: shape {array.shape}, expected {shape}")
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise ModelError(f"{what}: contains non-finite values")
     array.setflags(write=False)
     return array
@@ -168,6 +169,12 @@ class Channel:
     element: str = ""
 
 
+@lru_cache(maxsize=64)
+def _zeros(size: int) -> FloatArray:
+    """Return a read-only row of zeros, shared (most rows of most channels are zero)."""
+    return _frozen(np.zeros(size), (size,), "zeros")
+
+
 def make_channel(
     label: str,
     unit: str,
@@ -186,7 +193,7 @@ def make_channel(
 
     def row(values: ArrayLike | None, size: int, what: str) -> FloatArray:
         if values is None:
-            values = np.zeros(size)
+            return _zeros(size)
         return _frozen(values, (size,), f"{label}.{what}")
 
     return Channel(
