@@ -331,3 +331,57 @@ def test_batch_of_different_structures_is_rejected():
             simulate_batch([bus, other], t)
     with pytest.raises(ParameterError, match="models: the batch is empty"):
         simulate_batch([], t)
+
+
+def transform_peak_hz(model, channel, x0, dt, f_max, resolution):
+    """Frequency of the largest |X(f)| of a sampled free response, from its poles and residues.
+
+    The response is y(t) = sum_i r_i exp(lambda_i t) (eigenvalues and residues of
+    Cy exp(A t) x0), so the transform of its samples y(k dt), which the periodogram of a
+    long record measures, is X(f) = dt sum_i r_i / (1 - exp((lambda_i - j 2 pi f) dt)):
+    the Laplace transform X(s) = sum_i r_i / (s - lambda_i) as seen through the sampling
+    (a heavily damped, broad peak moves by a bin between the two at dt = 1 ms). Evaluated
+    on a grid twenty times finer than the PSD's bins.
+    """
+    system = displacement_input_form(model, [channel])
+    eigenvalues, vectors = np.linalg.eig(system.A)
+    residues = (system.Cy @ vectors)[0] * np.linalg.solve(vectors, x0)
+    f = np.arange(0.0, f_max, resolution / 20)
+    X = dt * (residues / (1 - np.exp((eigenvalues - 2j * np.pi * f[:, None]) * dt))).sum(axis=1)
+    return f[np.argmax(np.abs(X))]
+
+
+def test_free_response_psd_peak_is_where_the_transform_peaks():
+    # For every mode of the paper's vehicle and of every template, at its own damping and at
+    # five times that: the
+    # PSD of the free response from undamped mode k peaks where the closed-form transform of
+    # that response does, within one bin. For light damping that is the damped frequency
+    # (test above); for heavy damping the peak moves below it, and this test covers those.
+    models = [("palli2022-innova", build_model(load_vehicle("palli2022-innova")))]
+    for template in TEMPLATE_NAMES:
+        vehicle = find(vehicles(template), asymmetric)
+        stiffer = vehicle.with_parameters(
+            {k: 5 * v for k, v in vehicle.parameters().items() if k.endswith("damping")}
+        )
+        models += [(template, build_model(vehicle)), (f"{template} x5", build_model(stiffer))]
+    heavy = 0
+    for name, model in models:
+        modes = modal_analysis(model)
+        for number, undamped in enumerate(modes.undamped, start=1):
+            q0, qdot0 = mode_initial_state(model, number)
+            dt = min(1e-3, 0.05 / undamped.frequency)
+            result = simulate(model, time_grid(60.0, dt), q0=q0, qdot0=qdot0)
+            channel = model.coordinates[int(np.argmax(np.abs(undamped.normalized_shape())))]
+            spectrum = psd(result[channel], 1 / dt, window="boxcar", detrend=False)
+            expected = transform_peak_hz(
+                model,
+                channel,
+                np.concatenate([q0, qdot0]),
+                dt,
+                4 * undamped.frequency_hz,
+                spectrum.resolution,
+            )
+            assert abs(psd_peaks(spectrum)[0] - expected) <= spectrum.resolution, (name, number)
+            damped = min(modes.modes, key=lambda m: abs(m.natural_frequency - undamped.frequency))
+            heavy += damped.damping_ratio > 0.2
+    assert heavy >= 8

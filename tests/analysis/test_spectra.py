@@ -38,3 +38,17 @@ def test_psd_errors():
         psd(np.zeros(3), 10.0)
     with pytest.raises(ParameterError, match="segment"):
         psd(np.zeros(100), 10.0, segment=1000)
+
+
+def test_a_spectrum_falling_from_zero_hz_peaks_at_zero_hz():
+    # x = exp(-t / tau): |X(f)|^2 = tau^2 / (1 + (2 pi f tau)^2), largest at 0 Hz. The
+    # one-sided density doubles every bin but 0 Hz, so compared as stored the first bin
+    # is the lower and a naive search finds a peak one bin up.
+    fs, tau = 100.0, 0.5
+    t = np.arange(0, 60, 1 / fs)
+    spectrum = psd(np.exp(-t / tau), fs, window="boxcar", detrend=False)
+    assert spectrum.density[0] < spectrum.density[1]
+    assert psd_peaks(spectrum)[0] == 0.0
+    # a resonance above a falling background is still found, and is the highest
+    x = np.exp(-t / tau) + 0.3 * np.sin(2 * np.pi * 5.0 * t)
+    assert psd_peaks(psd(x, fs, window="boxcar", detrend=False))[0] == pytest.approx(5.0, abs=0.01)

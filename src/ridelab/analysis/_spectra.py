@@ -110,14 +110,21 @@ def psd_peaks(
     ndarray
         Peak frequencies [Hz], refined between bins, ordered by density.
     """
-    P = spectrum.density
-    if not np.any(P > 0):
+    if not np.any(spectrum.density > 0):
         return np.empty(0)
     import scipy.signal
 
-    padded = np.concatenate([[0.0], P, [0.0]])  # a peak may sit in the first bin
+    # The one-sided density doubles every bin but 0 Hz; compared undoubled, that bin would
+    # sit at half its height and a spectrum falling from 0 Hz would show a false peak at the
+    # next bin. A peak may sit at 0 Hz: the spectrum is even in f, so the search runs over
+    # it and its mirror image (which gives a peak at 0 Hz its true prominence; the
+    # refinement below leaves it at 0 Hz), and the mirrored peaks are dropped.
+    P = spectrum.density.copy()
+    P[0] *= 2.0
+    padded = np.concatenate([P[:0:-1], P, [0.0]])
     indices, _ = scipy.signal.find_peaks(padded, prominence=prominence * P.max())
-    indices = indices - 1
+    indices = indices - (P.size - 1)
+    indices = indices[indices >= 0]
     order = indices[np.argsort(P[indices])[::-1]][:limit]
     peaks = []
     for i in order:
