@@ -385,3 +385,41 @@ def test_free_response_psd_peak_is_where_the_transform_peaks():
             damped = min(modes.modes, key=lambda m: abs(m.natural_frequency - undamped.frequency))
             heavy += damped.damping_ratio > 0.2
     assert heavy >= 8
+
+
+def test_fastest_mode_bound_is_above_every_eigenvalue():
+    # |lambda| <= max(sqrt(lambda_max(K, M)), lambda_max(C, M)) for M > 0, C, K >= 0, from
+    # light damping to far overdamped and with none; equality for one undamped mass
+    from ridelab.analysis._simulate import fastest_bound
+
+    checked = 0
+    for template in TEMPLATE_NAMES:
+        vehicle = find(vehicles(template), asymmetric)
+        for scale in (0.0, 0.01, 1.0, 10.0, 100.0):
+            varied = vehicle.with_parameters(
+                {k: scale * v for k, v in vehicle.parameters().items() if k.endswith("damping")}
+            )
+            model = build_model(varied)
+            system = displacement_input_form(model)
+            exact = np.max(np.abs(np.linalg.eigvals(system.A)))
+            bound = fastest_bound(model.M[None], model.C[None], model.K[None])[0]
+            assert exact <= bound * (1 + 1e-12), (template, scale)
+            checked += 1
+    assert checked == 20
+    one = fastest_bound(np.array([[[2.0]]]), np.array([[[0.0]]]), np.array([[[800.0]]]))
+    assert one[0] == pytest.approx(20.0, rel=1e-14)
+
+
+def test_batch_time_step_too_coarse_names_the_limit():
+    models = [build_model(load_vehicle("ctms-bus"))] * 2
+    with pytest.raises(
+        ParameterError,
+        match=r"dt: 0\.05 s is too coarse: the fastest mode \(6\.7\d* Hz\) needs dt <= 0\.014",
+    ):
+        simulate_batch(models, time_grid(2.0, 0.05))
+    # 0.014 s passes the exact check (limit 0.0149 s) though the bound alone would refuse it
+    from ridelab.analysis._simulate import fastest_bound
+
+    bound = fastest_bound(models[0].M[None], models[0].C[None], models[0].K[None])[0]
+    assert 0.014 * 10 * bound > 2 * np.pi
+    assert simulate_batch(models, time_grid(2.0, 0.014)).rms.shape[0] == 2

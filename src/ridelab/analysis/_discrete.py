@@ -123,7 +123,8 @@ def stack_displacement_input_forms(
     Returns
     -------
     dict
-        ``A, B, Cy, Dy, Ey, G`` (module notes), each ``(n_models, ...)``.
+        ``A, B, Cy, Dy, Ey, G`` (module notes) and the models' ``M, C, K``, each
+        ``(n_models, ...)``.
     """
     first = models[0]
     chosen = _channel_indices(first, outputs)
@@ -144,7 +145,7 @@ def stack_displacement_input_forms(
         name: flat[:, :, edges[i] : edges[i + 1]]
         for i, name in enumerate(("displacement", "velocity", "acceleration", "road", "road_rate"))
     }
-    return stacked_realisation(
+    realisation = stacked_realisation(
         M,
         C,
         K,
@@ -156,6 +157,7 @@ def stack_displacement_input_forms(
         rows["road"],
         rows["road_rate"],
     )
+    return {**realisation, "M": M, "C": C, "K": K}
 
 
 def stacked_realisation(

@@ -145,6 +145,34 @@ def _check_omega(omega: float, dt: float) -> None:
         )
 
 
+def fastest_bound(M: FloatArray, C: FloatArray, K: FloatArray) -> FloatArray:
+    """Return an upper bound on the largest ``|lambda|`` [rad/s] of each of stacked models.
+
+    With ``M`` positive definite and ``C``, ``K`` positive semi-definite (as every model
+    is), an eigenvalue with mode ``x`` solves ``lambda^2 m + lambda c + k = 0``, with the
+    Rayleigh quotients ``m = x*Mx``, ``c = x*Cx``, ``k = x*Kx`` real and ``c, k >= 0``:
+    complex roots have ``|lambda|^2 = k / m``, real ones lie in ``[-c / m, 0]``. Hence
+    ``|lambda| <= max(sqrt(k_max), c_max)``, the largest generalised eigenvalues of
+    ``(K, M)`` and ``(C, M)``: symmetric problems, much cheaper than the full spectrum.
+    """
+    L = np.linalg.cholesky(M)
+
+    def largest(S: FloatArray) -> FloatArray:
+        half = np.linalg.solve(L, S)  # L^-1 S
+        symmetric = np.linalg.solve(L, np.swapaxes(half, -1, -2))  # L^-1 S L^-T
+        return np.linalg.eigvalsh(symmetric)[..., -1]
+
+    return np.maximum(np.sqrt(np.maximum(largest(K), 0.0)), largest(C))
+
+
+def _check_batch_time_step(stacked: dict[str, FloatArray], dt: float) -> None:
+    """Check ``dt`` against every model's fastest mode: by the bound, exactly if that fails."""
+    bound = float(np.max(fastest_bound(stacked["M"], stacked["C"], stacked["K"])))
+    if dt * SAMPLES_PER_PERIOD * bound > 2.0 * np.pi:
+        # the bound may be loose: the exact spectrum decides, and names the mode
+        _check_omega(float(np.max(np.abs(np.linalg.eigvals(stacked["A"])))), dt)
+
+
 @dataclass(frozen=True, eq=False)
 class RoadInput:
     """Road elevations and their rates at the tyres, sampled in time.
@@ -652,7 +680,7 @@ def simulate_batch(
     system, time_array, dt = prepared.system, prepared.time, prepared.dt
     U, Ud = prepared.elevation, prepared.rate
     stacked = stack_displacement_input_forms(models, system.outputs)
-    _check_omega(float(np.max(np.abs(np.linalg.eigvals(stacked["A"])))), dt)
+    _check_batch_time_step(stacked, dt)
     Phi_all, F0_all, F1_all = foh_matrices(stacked["A"], stacked["B"], dt)
     n_var, n, N = len(models), first.n_dof, time_array.size
     q_init = (
