@@ -116,6 +116,71 @@ def test_tire_lifts_off_when_and_only_when_the_dynamic_force_would_exceed_the_st
     assert nonlinear["wheel.tire_force"].min() == pytest.approx(-static, rel=1e-12)
 
 
+def test_a_bump_after_a_level_lead_in_is_not_stepped_over():
+    # At rest on a level road the adaptive solver's steps grow to seconds; bounded by the
+    # output step, it meets a bump 2.5 s down the road as it meets one at the start: the
+    # response is the same, shifted by the lead-in (the road and the model are time
+    # invariant), with and without lift-off.
+    model = quarter()
+    outputs = ["wheel.tire_force", "body.bounce"]
+    dt, shift = 1e-3, 2500
+    for height in (0.02, 0.08):  # no lift-off, lift-off
+        _, _, near = run_both(
+            model, Bump(height, 0.5, 2.0), 10.0, 1.5, dt, [TireLiftOff()], outputs
+        )
+        _, linear, far = run_both(
+            model, Bump(height, 0.5, 27.0), 10.0, 4.0, dt, [TireLiftOff()], outputs
+        )
+        for i, label in enumerate(outputs):
+            scale = np.abs(near.outputs[i]).max()
+            assert np.all(np.abs(far.outputs[i, :shift]) < 1e-9 * scale), label
+            shifted = far.outputs[i, shift : shift + near.time.size]
+            np.testing.assert_allclose(shifted, near.outputs[i], atol=1e-6 * scale)
+            if height == 0.02:  # and it equals the linear path, to its road interpolation
+                np.testing.assert_allclose(far.outputs[i], linear.outputs[i], atol=2e-3 * scale)
+
+
+def test_a_sampled_road_bounds_the_steps_by_the_output_step():
+    # a sampled profile lists no kinks: the steps are bounded by dt, and the bump 2.5 s
+    # down the road is met as the analytic one is (to the sampling of the profile)
+    from ridelab import Profile
+
+    model = quarter()
+    bump = Bump(0.02, 0.5, 27.0)
+    x = np.arange(-1.0, 45.0, 0.005)
+    sampled = Profile(x, bump.elevation(x))
+    t = time_grid(4.0, 1e-3)
+    runs = [
+        simulate_nonlinear(
+            model, t, [TireLiftOff()], road_function(model, road, 10.0, t_start=0, t_end=t[-1])
+        )["body.bounce"]
+        for road in (bump, sampled)
+    ]
+    assert np.max(np.abs(runs[0])) > 1e-3
+    np.testing.assert_allclose(runs[1], runs[0], atol=1e-3 * np.max(np.abs(runs[0])))
+
+
+def test_road_breakpoints_are_the_kinks_at_each_tyre():
+    from ridelab import input_lags
+
+    half = build_model(load_vehicle("thomson-car"))
+    lags = input_lags(half)  # 0 at the front, the wheelbase at the rear
+    assert lags[1] > 0
+    road = road_function(half, Bump(0.05, 0.5, 3.0), 10.0, t_start=0.0, t_end=5.0)
+    expected = np.sort(np.concatenate([(3.0 + lags) / 10, (3.5 + lags) / 10]))
+    np.testing.assert_allclose(road.breakpoints(0.0, 5.0), expected, rtol=1e-15)
+    assert road.breakpoints(0.0, 0.31).size == 1 + int((3.0 + lags[1]) / 10 < 0.31)
+    sine = road_function(half, Sine(0.01, 5.0), 10.0, t_start=0.0, t_end=5.0)
+    assert sine.breakpoints(0.0, 5.0).size == 0
+
+
+def test_nonlinear_time_step_is_checked():
+    with pytest.raises(ParameterError, match=r"dt: 0\.05 s is too coarse"):
+        simulate_nonlinear(quarter(), time_grid(1.0, 0.05), [TireLiftOff()])
+    with pytest.raises(ParameterError, match="max_step: -1 s: expected a positive step"):
+        simulate_nonlinear(quarter(), time_grid(1.0, 1e-3), [TireLiftOff()], max_step=-1.0)
+
+
 def test_undamped_free_vibration_conserves_energy_over_100_periods():
     model = build_model(load_vehicle("rao-car"))
     q0, qdot0 = mode_initial_state(model, 1, amplitude=0.02)

@@ -9,8 +9,14 @@ When to use which path
   and event location at every kink of a force law (a tyre leaving or meeting
   the road, a bump stop engaging, a damper changing direction or slope), so
   that no step straddles a kink. Use it when a tyre may leave the road, a bump
-  stop may be hit, or a damper or spring is not linear. With no nonlinearity
-  active, both paths agree (to the integration tolerance).
+  stop may be hit, or a damper or spring is not linear. The integration also
+  restarts where a tyre meets a kink of its road (a bump's edges), so no step
+  straddles one or steps over a bump; a road that does not list its kinks (a
+  sampled profile) bounds the steps by the output time step instead.
+  With no nonlinearity active, both paths agree: to the integration tolerance
+  for a free response; under a road to the linear path's interpolation of the
+  road between samples, ``O(dt^2)`` (this path evaluates the road function
+  itself).
 
 Each element ``e`` of the linear model keeps its deflection
 ``delta_e = a_e . q + b_e . r`` (compression positive, from static
@@ -42,7 +48,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError, ParameterError
 from ..models._linear import LinearModel
-from ._simulate import SimulationResult, _uniform_step
+from ._simulate import SimulationResult, _uniform_step, check_time_step
 
 __all__ = [
     "GRAVITY",
@@ -340,6 +346,7 @@ def simulate_nonlinear(
     outputs: Sequence[str] | None = None,
     rtol: float = 1e-9,
     atol: float | None = None,
+    max_step: float | None = None,
 ) -> SimulationResult:
     """Simulate a model with nonlinear elements (see the module notes for when).
 
@@ -362,15 +369,40 @@ def simulate_nonlinear(
         element's nonlinear force (dynamic part).
     rtol, atol
         Integration tolerances (``atol`` defaults to ``rtol`` times 1 mm).
+    max_step
+        Longest integration step [s]. If omitted: unbounded for a road that lists its
+        kinks (:meth:`ridelab.RoadFunction.breakpoints`; the integration restarts at
+        each), else the output time step. At rest on a level road the solver's steps
+        grow to seconds: without either it would step over a bump further on.
 
     Returns
     -------
     SimulationResult
+
+    Raises
+    ------
+    ParameterError
+        If the output time step cannot resolve the fastest mode of the linear model
+        (the limit of :func:`ridelab.simulate`), or ``max_step`` is not positive.
     """
     import scipy.integrate
 
     t = np.asarray(time, dtype=float)
-    _uniform_step(t)
+    dt = _uniform_step(t)
+    check_time_step(model, dt)
+    # where the road has kinks (a bump's edges at each tyre), the integration restarts, so
+    # no step straddles one or steps over a bump; a road that does not list them (sampled)
+    # bounds the steps by the output step instead
+    if road is None:
+        breaks: NDArray[np.float64] | None = np.empty(0)
+    else:
+        listed = getattr(road, "breakpoints", None)
+        breaks = listed(float(t[0]), float(t[-1])) if listed is not None else None
+    if max_step is None:
+        max_step = np.inf if breaks is not None else dt
+    elif not max_step > 0:
+        raise ParameterError("max_step", f"{max_step:g} s: expected a positive step")
+    stops = np.append(breaks if breaks is not None else [], float(t[-1]))
     n, m = model.n_dof, model.n_inputs
     law = _ForceLaw(model, nonlinearities)
     A = np.array([e.coordinate_map for e in model.elements]).reshape(-1, n)
@@ -426,15 +458,17 @@ def simulate_nonlinear(
                 armed.append(event)
             if i != fired:
                 event.direction = 0.0  # type: ignore[attr-defined]
+        stop = float(stops[np.searchsorted(stops, start, side="right")])
         solution = scipy.integrate.solve_ivp(
             rhs,
-            (start, float(t[-1])),
+            (start, stop),
             x,
             method="DOP853",
             rtol=rtol,
             atol=atol,
             dense_output=True,
             events=armed or None,
+            max_step=max_step,
         )
         if solution.status == -1:
             raise ModelError(
@@ -445,8 +479,11 @@ def simulate_nonlinear(
         if upto > done:
             states[done:upto] = solution.sol(t[done:upto]).T
             done = upto
-        if solution.status != 1:
-            break
+        if solution.status == 0:  # reached the end of the run, or a kink of the road
+            if stop >= t[-1]:
+                break
+            x, start = solution.y[:, -1], stop
+            continue
         which = next(j for j, times in enumerate(solution.t_events) if len(times))
         event = armed[which]
         before = end - 1e-6 * (end - start)

@@ -114,6 +114,11 @@ class Sine:
         """Return infinity: a sine road has no end."""
         return float("inf")
 
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        """Return the distances [m] where the profile or its slope is not smooth: none."""
+        return ()
+
     def elevation(self, x: ArrayLike) -> FloatArray:
         """Return the elevation [m] at distances ``x`` [m]."""
         return self.amplitude * np.sin(self.wavenumber * np.asarray(x, float) + self.phase)
@@ -173,6 +178,11 @@ class Bump:
         """Return infinity: the road is level after the bump."""
         return float("inf")
 
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        """Return the distances [m] where the profile or its slope is not smooth."""
+        return (self.position, self.position + self.length)
+
     def elevation(self, x: ArrayLike) -> FloatArray:
         """Return the elevation [m] at distances ``x`` [m]."""
         s = np.asarray(x, float) - self.position
@@ -219,6 +229,11 @@ class Pothole:
     def _bump(self) -> Bump:
         return Bump(self.depth, self.length, self.position, self.shape)
 
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        """Return the distances [m] where the profile or its slope is not smooth."""
+        return (self.position, self.position + self.length)
+
     def elevation(self, x: ArrayLike) -> FloatArray:
         """Return the elevation [m] at distances ``x`` [m]: an upside-down bump."""
         return -self._bump().elevation(x)
@@ -254,6 +269,11 @@ class Step:
     def end(self) -> float:
         """Return infinity."""
         return float("inf")
+
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        """Return the distance [m] of the step."""
+        return (self.position,)
 
     def elevation(self, x: ArrayLike) -> FloatArray:
         """Return the elevation [m] at distances ``x`` [m]."""
@@ -294,6 +314,11 @@ class Ramp:
     def end(self) -> float:
         """Return infinity."""
         return float("inf")
+
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        """Return the distances [m] of the ramp's corners."""
+        return (self.position, self.position + self.length)
 
     def elevation(self, x: ArrayLike) -> FloatArray:
         """Return the elevation [m] at distances ``x`` [m]."""

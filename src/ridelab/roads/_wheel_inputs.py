@@ -126,6 +126,22 @@ class RoadFunction:
     speed: float
     rear_phase: float | None
 
+    def breakpoints(self, t_start: float, t_end: float) -> np.ndarray | None:
+        """Return the times in ``(t_start, t_end)`` [s] when a tyre meets a kink of its road.
+
+        Between them the road at every tyre is smooth. ``None`` when a profile does not
+        list its kinks (a sampled profile has one at every sample).
+        """
+        times = []
+        for profile, lag in zip(self.profiles, self.lags, strict=True):
+            kinks = getattr(profile, "kinks", None)
+            if kinks is None:
+                return None
+            if self.rear_phase is None or lag == 0:  # a phase-shifted sine has none
+                times.extend((np.asarray(kinks, float) + lag) / self.speed)
+        times = np.unique(np.asarray(times, float))
+        return times[(times > t_start) & (times < t_end)]
+
     def __call__(self, time: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Return ``(r, r')`` [m, m/s] at ``time`` [s]."""
         t = np.atleast_1d(np.asarray(time, dtype=float))
