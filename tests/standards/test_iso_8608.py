@@ -89,3 +89,35 @@ def test_bad_spectrum_parameters():
 
     with pytest.raises(ParameterError, match="cannot resolve n_max"):
         synthesize(class_spectrum("A"), 100.0, 0.5, np.random.default_rng(0))
+
+
+def test_a_seed_gives_one_road_whatever_the_run():
+    # one periodic realisation along the distance: runs of any length that fit in its
+    # period, starting anywhere (a rear tyre starts behind 0), see the same road
+    road = IsoRoad(class_spectrum("C"), seed=4, tracks="correlated")
+    short, long_ = road.realize(0.0, 100.0), road.realize(-7.3, 2500.0)
+    x = np.linspace(-0.0, 100.0, 1001)
+    np.testing.assert_array_equal(short.elevation(x), long_.elevation(x))
+    a, b = road.realize(0.0, 80.0, track_width=1.5), road.realize(-3.0, 400.0, track_width=1.5)
+    np.testing.assert_array_equal(a.right.elevation(x[:801]), b.right.elevation(x[:801]))
+    np.testing.assert_array_equal(a.left.elevation(x[:801]), short.elevation(x[:801]))
+    # the period is 2^17 samples: a run longer than that gets a longer one, still a road
+    # of the class
+    period = 2**17 * 0.05
+    longer = road.realize(0.0, 1.5 * period)
+    assert np.std(longer.elevation_samples) == pytest.approx(road.spectrum.rms(), rel=0.05)
+
+
+def test_simulations_of_different_lengths_drive_the_same_road():
+    from ridelab import build_model, load_vehicle, parse_road, time_grid, wheel_inputs
+
+    model = build_model(load_vehicle("rao-car"))
+    road = parse_road("iso8608:class=C,seed=1")
+    short = wheel_inputs(model, road, 20.0, time_grid(5.0, 1e-3))
+    long_ = wheel_inputs(model, road, 20.0, time_grid(10.0, 1e-3))
+    np.testing.assert_array_equal(short.elevation, long_.elevation[:, : short.time.size])
+    # and what `ridelab road` writes: the profile at the front tyre's distance
+    profile = road.realize(0.0, 100.0)
+    np.testing.assert_allclose(
+        short.elevation[0], profile.elevation(20.0 * short.time), rtol=0, atol=1e-15
+    )

@@ -43,6 +43,10 @@ __all__ = ["IsoRoad", "isotropic_coherence"]
 
 Tracks = Literal["identical", "independent", "correlated"]
 
+#: Samples in one period of a realised random road (6.55 km at the default spacing);
+#: longer runs double it until they fit.
+PERIOD_SAMPLES = 2**17
+
 #: Sample spacing of realised random profiles [m] (resolves 2.83 cycles/m 7 times).
 DEFAULT_DX = 0.05
 
@@ -105,27 +109,37 @@ class IsoRoad:
     ) -> Profile | TrackPair:
         """Return the road over ``[start, end]`` [m]; a pair of tracks if ``track_width`` is given.
 
-        The realisation starts at ``start`` and depends only on the seed, the
-        spectrum, ``dx`` and the length, not on the vehicle.
+        The road is one periodic realisation along the distance, of period
+        ``P = 2^17 dx`` (6.55 km at the default ``dx``), or the smallest power of two
+        times ``dx`` that holds the run: every run that fits in ``P`` sees the same
+        road at the same distance, whatever its length, speed or vehicle. It depends
+        on the seed, the spectrum, ``dx`` and, for longer runs, on ``P``.
         """
-        length = float(end - start) + 2 * self.dx
+        dx = self.dx
+        first, last = int(np.floor(start / dx)) - 1, int(np.ceil(end / dx)) + 1
+        samples = PERIOD_SAMPLES
+        while samples < last - first + 1:
+            samples *= 2
         rng = np.random.default_rng(self.seed)
-        x, left, amplitudes, phases = synthesize(self.spectrum, length, self.dx, rng)
-        x = x + start - self.dx
+        _, left, amplitudes, phases = synthesize(
+            self.spectrum, samples * dx, dx, rng, samples=samples
+        )
+        k = np.arange(first, last + 1)
+        x, wrapped = k * dx, k % samples  # negative distances: the end of the period
         if track_width is None:
-            return Profile(x, left, name="iso8608")
+            return Profile(x, left[wrapped], name="iso8608")
         independent = rng.uniform(0.0, 2.0 * np.pi, size=amplitudes.size)
-        n = np.fft.rfftfreq(x.size, d=self.dx)
+        n = np.fft.rfftfreq(samples, d=dx)
         if self.tracks == "identical":
             gamma = np.ones_like(n)
         elif self.tracks == "independent":
             gamma = np.zeros_like(n)
         else:
             gamma = isotropic_coherence(n, track_width, self.spectrum.waviness)
-        N = x.size
-        coherent = 0.5 * N * amplitudes * gamma * np.exp(1j * phases)
-        rest = 0.5 * N * amplitudes * np.sqrt(1.0 - gamma**2) * np.exp(1j * independent)
-        right = np.fft.irfft(coherent + rest, n=N)
+        coherent = 0.5 * samples * amplitudes * gamma * np.exp(1j * phases)
+        rest = 0.5 * samples * amplitudes * np.sqrt(1.0 - gamma**2) * np.exp(1j * independent)
+        right = np.fft.irfft(coherent + rest, n=samples)
         return TrackPair(
-            Profile(x, left, name="iso8608 left"), Profile(x, right, name="iso8608 right")
+            Profile(x, left[wrapped], name="iso8608 left"),
+            Profile(x, right[wrapped], name="iso8608 right"),
         )

@@ -128,6 +128,8 @@ def synthesize(
     length: float,
     dx: float,
     rng: np.random.Generator,
+    *,
+    samples: int | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Synthesise a profile of ``spectrum`` by harmonic superposition (module notes).
 
@@ -141,6 +143,9 @@ def synthesize(
         Sample spacing [m]; must resolve ``n_max`` (``dx < 1 / (2 n_max)``).
     rng
         Random generator for the phases.
+    samples
+        Number of samples, even (one period of the profile); ``length`` gives it if
+        omitted.
 
     Returns
     -------
@@ -159,8 +164,11 @@ def synthesize(
         )
     if not (np.isfinite(length) and length > 0):
         raise ParameterError("length", f"{length:g} m must be positive")
-    N = int(np.ceil(length / dx)) + 1
-    N += N % 2
+    if samples is None:
+        N = int(np.ceil(length / dx)) + 1
+        N += N % 2
+    else:
+        N = int(samples)
     n = np.fft.rfftfreq(N, d=dx)
     dn = 1.0 / (N * dx)
     amplitudes = np.sqrt(2.0 * spectrum.psd(n) * dn)
