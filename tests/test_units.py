@@ -21,6 +21,11 @@ from ridelab._units import format_si, to_si
         (1500, "mass", 1500.0),
         (6.5, "count", 6.5),
         ("1 lbf/in", "stiffness", 4.4482216152605 / 0.0254),
+        # ISO 8608 writes spatial frequency in cycles/m: a cycle is a count, not 2 pi rad
+        ("0.011 cycles/m", "spatial_frequency", 0.011),
+        ("2.83 cycle / m", "spatial_frequency", 2.83),
+        ("0.5 1/m", "spatial_frequency", 0.5),
+        ("3 cycles/s", "frequency", 3.0),
     ],
 )
 def test_conversions(value, kind, expected):
@@ -47,3 +52,11 @@ def test_errors_name_the_field_and_expectation(value, message):
 def test_format_si():
     assert format_si(-2000.0, "N/m") == "-2000 N/m"
     assert format_si(810.0, "kg*m^2") == "810 kg·m²"
+
+
+def test_a_cycle_without_a_length_is_not_a_spatial_frequency():
+    with pytest.raises(ParameterError) as info:
+        to_si("3 cycles", "spatial_frequency", "n_min")
+    assert str(info.value) == (
+        "n_min: '3 cycles' has the wrong unit: expected a spatial frequency in cycles/m"
+    )

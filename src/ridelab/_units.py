@@ -6,6 +6,7 @@ Inside ridelab every number is SI. This module is the only place that reads unit
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from typing import Any
 
@@ -28,7 +29,7 @@ KINDS: dict[str, tuple[str, str]] = {
     "frequency": ("Hz", "a frequency"),
     "angle": ("rad", "an angle"),
     "road_psd": ("m^3", "a displacement PSD Gd(n0)"),
-    "spatial_frequency": ("1/m", "a spatial frequency in cycles/m"),
+    "spatial_frequency": ("1/m", "a spatial frequency"),
 }
 
 #: How SI units are written in messages and tables.
@@ -46,7 +47,7 @@ SI_SYMBOL: dict[str, str] = {
     "Hz": "Hz",
     "rad": "rad",
     "m^3": "m³",
-    "1/m": "1/m",
+    "1/m": "cycles/m",
 }
 
 
@@ -111,6 +112,9 @@ def to_si(value: Any, kind: str, field: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float | str):
         raise ParameterError(field, f"expected {expected}, got {_describe(value)}")
     if isinstance(value, str):
+        if kind in ("spatial_frequency", "frequency"):
+            # a cycle is a count here ("cycles/m", ISO 8608's unit), not pint's 2 pi rad
+            value = re.sub(r"\bcycles?\s*/", "1/", value)
         result = _parse(value, unit, expected, field)
     else:
         try:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -265,3 +266,82 @@ def test_simulate_with_lift_off_uses_the_nonlinear_path(capsys, tmp_path):
     linear = pd.read_csv(tmp_path / "b.csv")
     assert linear["wheel.tire_force"].min() < -static  # the linear tyre would pull
     assert lifted["peak"] != json.loads(stdout)["channels"]["wheel.tire_force"]["peak"]
+
+
+def test_lift_off_on_a_sine_road_reports_no_linear_steady_state(capsys, tmp_path):
+    # the closed-form steady state is the linear response's; with lift-off the tyre force
+    # is clipped at the static load, so the summary leaves the key out
+    args = ["simulate", "ctms-bus", "--road", "sine:amplitude=100mm,wavelength=1.8m"]
+    args += ["--speed", "10", "--duration", "3s", "--json"]
+    code, stdout, _ = run(capsys, *args, "--out", str(tmp_path / "a.csv"), "--lift-off")
+    assert code == 0
+    channels = json.loads(stdout)["channels"]
+    assert all("steady_state_amplitude" not in entry for entry in channels.values())
+    code, stdout, _ = run(capsys, *args, "--out", str(tmp_path / "b.csv"))
+    linear = json.loads(stdout)["channels"]["wheel.tire_force"]
+    assert linear["steady_state_amplitude"] > (2500 + 320) * 9.80665  # the tyre would pull
+
+
+def test_a_run_too_large_for_memory_is_one_line(capsys, tmp_path):
+    out = tmp_path / "r.csv"
+    code, _, err = run(
+        capsys, "simulate", "--initial-mode", "1", "--duration", "1e13s", "--out", str(out)
+    )
+    assert code == 2 and err.count("\n") == 1
+    assert err.startswith("ridelab: error: not enough memory (") and "shorter duration" in err
+    assert not out.exists()
+
+
+FULL_CAR = Path(__file__).resolve().parents[2] / "examples" / "full-car.toml"
+
+
+def test_a_two_track_road_file_drives_the_full_car_as_the_spec_does(capsys, tmp_path):
+    # ridelab road writes both tracks; csv:path= reads them back; the full car then sees
+    # the road the spec itself gives, exactly (the rear tyres once they are past 0 m: the
+    # file starts there and holds its first elevation before)
+    spec = "iso8608:class=C,seed=1,tracks=correlated"
+    road = tmp_path / "road.csv"
+    code, _, _ = run(
+        capsys, "road", spec, "--length", "120m", "--track-width", "1.5m", "--out", str(road)
+    )
+    assert code == 0
+    runs = []
+    for road_spec in (f"csv:path={road}", spec):
+        out = tmp_path / f"run{len(runs)}.csv"
+        args = ["simulate", str(FULL_CAR), "--road", road_spec, "--speed", "20"]
+        code, _, err = run(capsys, *args, "--duration", "3s", "--out", str(out))
+        assert code == 0, err
+        runs.append(pd.read_csv(out))
+    from_file, from_spec = runs
+    past = from_file["time"] > 2.7 / 20  # the wheelbase is 2.7 m
+    for corner in ("front_left", "front_right", "rear_left", "rear_right"):
+        column = f"{corner}.road"
+        np.testing.assert_array_equal(from_file[column][past], from_spec[column][past])
+    for column in ("front_left.road", "front_right.road"):
+        np.testing.assert_array_equal(from_file[column], from_spec[column])
+    assert not np.allclose(from_file["front_left.road"], from_file["front_right.road"])
+
+
+def test_the_road_file_at_a_finer_dx_is_the_road_simulate_drives(capsys, tmp_path):
+    # an ISO 8608 road is realised at its own spacing and only sampled at --dx
+    from ridelab import parse_road
+
+    out = tmp_path / "road.csv"
+    code, _, _ = run(capsys, "road", "iso8608:class=D,seed=2", "--length", "30m", "--dx", "1cm")
+    assert code == 2  # --out is required
+    run(
+        capsys,
+        "road",
+        "iso8608:class=D,seed=2",
+        "--length",
+        "30m",
+        "--dx",
+        "1cm",
+        "--out",
+        str(out),
+    )
+    frame = pd.read_csv(out)
+    profile = parse_road("iso8608:class=D,seed=2").realize(0.0, 30.0)
+    np.testing.assert_allclose(
+        frame["elevation"], profile.elevation(frame["distance"].to_numpy()), rtol=0, atol=1e-15
+    )

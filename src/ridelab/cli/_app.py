@@ -245,10 +245,18 @@ def road_command(
     dx: Annotated[str, typer.Option("--dx", help="Sample spacing (default 0.05 m).")] = "0.05 m",
     track_width: Annotated[
         str | None,
-        typer.Option("--track-width", help="Write left and right tracks this far apart."),
+        typer.Option(
+            "--track-width",
+            help="Write left and right tracks this far apart (elevation_left, "
+            "elevation_right; csv:path= reads them back for a full car).",
+        ),
     ] = None,
 ) -> None:
-    """Sample a road profile from distance 0 to LENGTH and write distance and elevation [m]."""
+    r"""Sample a road profile from distance 0 to LENGTH and write distance and elevation \[m].
+
+    An ISO 8608 road is realised at its own spacing (the spec's dx, 0.05 m unless
+    given) and sampled at --dx, so the file holds the road ridelab simulate drives.
+    """
     import pandas as pd
 
     from .._errors import ParameterError
@@ -269,9 +277,7 @@ def road_command(
         raise ParameterError("track_width", f"{width:g} m must be positive")
     x = np.arange(int(np.floor(total / step + 1e-9)) + 1) * step
     if isinstance(road, IsoRoad):
-        from dataclasses import replace
-
-        road = replace(road, dx=min(road.dx, step)).realize(0.0, total, track_width=width)
+        road = road.realize(0.0, total, track_width=width)
     elif width is not None:
         road = TrackPair(road, road)
     if x[-1] > road_end(road):
@@ -385,7 +391,7 @@ def simulate_command(
 
     summary: dict[str, dict[str, Any]] = {}
     steady = None
-    if isinstance(road, Sine):
+    if isinstance(road, Sine) and not lift_off:  # the closed form is the linear response's
         omega = road.wavenumber * V
         lags = input_lags(model)
         phases = np.where(lags > 0, phase, 0.0) if phase is not None else road.wavenumber * lags
@@ -678,6 +684,12 @@ def main(argv: list[str] | None = None) -> Any:
         result = app(args=argv, standalone_mode=False)
     except RidelabError as exc:
         sys.stderr.write(f"ridelab: error: {exc}\n")
+        raise SystemExit(2) from None
+    except MemoryError as exc:  # e.g. a duration or length far beyond what was meant
+        sys.stderr.write(
+            f"ridelab: error: not enough memory ({' '.join(str(exc).split())}); "
+            "use a shorter duration or length, or a coarser step\n"
+        )
         raise SystemExit(2) from None
     except typer.Abort:
         sys.stderr.write("ridelab: aborted\n")

@@ -26,13 +26,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Literal, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ParameterError
 from .._units import format_si
+
+if TYPE_CHECKING:
+    from ._wheel_inputs import TrackPair
 
 __all__ = [
     "Bump",
@@ -391,8 +394,12 @@ class Profile:
         return np.where(inside, gradient[segment], 0.0)
 
 
-def read_profile_csv(path: str | Path) -> Profile:
-    """Read a measured profile from a CSV file with ``distance`` and ``elevation`` [m] columns.
+def read_profile_csv(path: str | Path) -> Profile | TrackPair:
+    """Read a measured profile from a CSV file of distances and elevations [m].
+
+    The columns are ``distance`` and ``elevation`` for one track, or ``distance``,
+    ``elevation_left`` and ``elevation_right`` for two (as ``ridelab road
+    --track-width`` writes them), which gives a :class:`~ridelab.TrackPair`.
 
     Raises
     ------
@@ -402,20 +409,28 @@ def read_profile_csv(path: str | Path) -> Profile:
     """
     import pandas as pd
 
+    from ._wheel_inputs import TrackPair
+
     path = Path(path)
     try:
         frame = pd.read_csv(path)
     except (OSError, ValueError) as exc:
         raise ParameterError("path", f"{str(path)!r}: cannot read the CSV file ({exc})") from None
-    missing = [c for c in ("distance", "elevation") if c not in frame.columns]
+    two = {"elevation_left", "elevation_right"} <= set(frame.columns)
+    columns = (
+        ("distance", "elevation_left", "elevation_right") if two else ("distance", "elevation")
+    )
+    missing = [c for c in columns if c not in frame.columns]
     if missing:
         raise ParameterError(
             "path",
-            f"{str(path)!r}: needs columns distance and elevation [m]; "
-            f"found {', '.join(map(str, frame.columns))}",
+            f"{str(path)!r}: needs columns distance and elevation [m] (or elevation_left "
+            f"and elevation_right); found {', '.join(map(str, frame.columns))}",
         )
-    values = {}
-    for column in ("distance", "elevation"):
-        numbers = pd.to_numeric(frame[column], errors="coerce").to_numpy(dtype=float)
-        values[column] = numbers
-    return Profile(values["distance"], values["elevation"], name=f"{path.name}")
+    values = {c: pd.to_numeric(frame[c], errors="coerce").to_numpy(dtype=float) for c in columns}
+    if not two:
+        return Profile(values["distance"], values["elevation"], name=f"{path.name}")
+    return TrackPair(
+        Profile(values["distance"], values["elevation_left"], name=f"{path.name} left"),
+        Profile(values["distance"], values["elevation_right"], name=f"{path.name} right"),
+    )

@@ -103,6 +103,8 @@ class IsoRoad:
             )
         if isinstance(self.seed, bool) or not isinstance(self.seed, int | np.integer):
             raise ParameterError("seed", f"{self.seed!r}: expected a whole number")
+        if self.seed < 0:
+            raise ParameterError("seed", f"{self.seed}: expected a whole number >= 0")
 
     def realize(
         self, start: float, end: float, *, track_width: float | None = None

@@ -12,7 +12,7 @@ step      height, position
 ramp      height, length, position
 iso8608   class (A-H) or gd0 [m^3] with [waviness = 2]; [seed = 0],
           [tracks = identical | independent | correlated], [n_min], [n_max], [dx]
-csv       path (columns distance, elevation [m])
+csv       path (columns distance, elevation [m]; or elevation_left, elevation_right)
 ========  =====================================================================
 """
 
