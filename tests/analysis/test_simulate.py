@@ -200,9 +200,11 @@ def test_free_response_psd_peaks_at_the_damped_frequencies():
 def test_paper_vehicle_free_response_psd():
     # Palli et al. (2022) vehicle: the bounce mode (zeta = 0.38) peaks at its damped frequency
     # within one bin. The pitch mode is so heavily damped (zeta = 0.68) that the spectrum of
-    # its free response peaks well below the damped frequency: for one mode,
+    # its free response does not: for a lone mode,
     # |X(jw)|^2 ~ (w^2 + 4 s^2) / ((wn^2 - w^2)^2 + 4 s^2 w^2), s = zeta wn, peaks at 0.56 wn
-    # for zeta = 0.68, while wd = 0.73 wn. The PSD follows that closed form instead.
+    # for zeta = 0.68, while wd = 0.73 wn; on the car the damping couples the modes, and the
+    # pitch spectrum peaks highest at 0.19 Hz (damped frequency 1.17 Hz). The PSD follows the
+    # closed-form transform of the response instead.
     model = build_model(load_vehicle("palli2022-innova"))
     modes = modal_analysis(model).modes
     t = time_grid(60.0, 1e-3)
