@@ -707,7 +707,7 @@ def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[st
     t_stack, stacked = measure(
         lambda: stack_displacement_input_forms(models, labels), max(1, repeats // 2)
     )
-    t_eig = measure(lambda: np.linalg.eigvals(stacked["A"]), repeats)[0]
+    t_eig = measure(lambda: sim._check_batch_time_step(stacked, dt), repeats)[0]
     t_disc, (Phi_all, F0_all, F1_all) = measure(
         lambda: foh_matrices(stacked["A"], stacked["B"], dt), repeats
     )
@@ -747,7 +747,7 @@ def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[st
     return [
         ("_prepare (first model: checks, labels, road)", t_prepare),
         (f"stack_displacement_input_forms ({n_var} models)", t_stack),
-        (f"np.linalg.eigvals on the ({n_var}, n, n) stack (time-step check)", t_eig),
+        ("time-step check (a bound on the fastest mode, fastest_bound)", t_eig),
         ("foh_matrices of the stack (one batched expm)", t_disc),
         (
             f"chunk the matrices, output rows by their nonzeros ({nonzero} of {dense} entries)",
