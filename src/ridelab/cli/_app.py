@@ -320,7 +320,9 @@ def simulate_command(
     rear_phase: Annotated[
         str | None,
         typer.Option(
-            "--rear-phase", help="Sine roads: rear phase lag instead of the delay, e.g. 180deg."
+            "--rear-phase",
+            help="Sine roads: rear phase lag instead of the delay, e.g. 180deg "
+            "(a plain number is radians).",
         ),
     ] = None,
     dt: Annotated[
