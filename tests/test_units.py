@@ -24,6 +24,7 @@ from ridelab._units import format_si, to_si
         # ISO 8608 writes spatial frequency in cycles/m: a cycle is a count, not 2 pi rad
         ("0.011 cycles/m", "spatial_frequency", 0.011),
         ("2.83 cycle / m", "spatial_frequency", 2.83),
+        ("0.1cycles/m", "spatial_frequency", 0.1),
         ("0.5 1/m", "spatial_frequency", 0.5),
         ("3 cycles/s", "frequency", 3.0),
     ],

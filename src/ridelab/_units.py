@@ -114,7 +114,7 @@ def to_si(value: Any, kind: str, field: str) -> float:
     if isinstance(value, str):
         if kind in ("spatial_frequency", "frequency"):
             # a cycle is a count here ("cycles/m", ISO 8608's unit), not pint's 2 pi rad
-            value = re.sub(r"\bcycles?\s*/", "1/", value)
+            value = re.sub(r"(?<![A-Za-z_])cycles?\s*/", " 1/", value)
         result = _parse(value, unit, expected, field)
     else:
         try:

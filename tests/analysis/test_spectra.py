@@ -52,3 +52,9 @@ def test_a_spectrum_falling_from_zero_hz_peaks_at_zero_hz():
     # a resonance above a falling background is still found, and is the highest
     x = np.exp(-t / tau) + 0.3 * np.sin(2 * np.pi * 5.0 * t)
     assert psd_peaks(psd(x, fs, window="boxcar", detrend=False))[0] == pytest.approx(5.0, abs=0.01)
+
+
+def test_peaks_of_a_one_bin_spectrum():
+    from ridelab import Spectrum
+
+    assert psd_peaks(Spectrum(np.array([0.0]), np.array([1.0]), 1.0)).tolist() == [0.0]

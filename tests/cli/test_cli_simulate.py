@@ -345,3 +345,25 @@ def test_the_road_file_at_a_finer_dx_is_the_road_simulate_drives(capsys, tmp_pat
     np.testing.assert_allclose(
         frame["elevation"], profile.elevation(frame["distance"].to_numpy()), rtol=0, atol=1e-15
     )
+
+
+def test_a_two_track_file_with_track_width_is_written_again(capsys, tmp_path):
+    first, second = tmp_path / "two.csv", tmp_path / "again.csv"
+    args = ["--track-width", "1.5m"]
+    code, _, _ = run(
+        capsys, "road", "iso8608:class=C,seed=1", "--length", "20m", "--out", str(first), *args
+    )
+    assert code == 0
+    code, _, err = run(
+        capsys, "road", f"csv:path={first}", "--length", "10m", "--out", str(second), *args
+    )
+    assert code == 0, err
+    a, b = pd.read_csv(first), pd.read_csv(second)
+    np.testing.assert_array_equal(b["elevation_right"], a["elevation_right"][: len(b)])
+
+
+def test_a_size_beyond_the_address_space_is_one_line(capsys, tmp_path):
+    out = tmp_path / "r.csv"
+    code, _, err = run(capsys, "road", "iso8608:class=C", "--length", "1e30m", "--out", str(out))
+    assert code == 2 and err.count("\n") == 1 and "not enough memory" in err
+    assert not out.exists()

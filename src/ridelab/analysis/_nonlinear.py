@@ -16,7 +16,9 @@ When to use which path
   With no nonlinearity active, both paths agree: to the integration tolerance
   for a free response; under a road to the linear path's interpolation of the
   road between samples, ``O(dt^2)`` (this path evaluates the road function
-  itself).
+  itself), and ``O(dt)`` at a step in the road. Where a step meets a tyre with
+  damping, the linear path gives the damper's impulse (a jump of
+  ``M^-1 Cr dr`` in the rates) and this path does not: the two differ there.
 
 Each element ``e`` of the linear model keeps its deflection
 ``delta_e = a_e . q + b_e . r`` (compression positive, from static

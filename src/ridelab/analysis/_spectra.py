@@ -99,9 +99,11 @@ def psd_peaks(
     Parameters
     ----------
     spectrum
-        A PSD.
+        A one-sided PSD as :func:`psd` returns it (Welch's convention: every bin
+        doubled but the one at 0 Hz, which is compared doubled here).
     prominence
-        Smallest peak prominence kept, as a fraction of the highest density.
+        Smallest peak prominence kept, as a fraction of the highest density (that
+        0 Hz bin doubled).
     limit
         Most peaks returned.
 
@@ -121,9 +123,9 @@ def psd_peaks(
     # refinement below leaves it at 0 Hz), and the mirrored peaks are dropped.
     P = spectrum.density.copy()
     P[0] *= 2.0
-    padded = np.concatenate([P[:0:-1], P, [0.0]])
+    padded = np.concatenate([P[:0:-1] if P.size > 1 else [0.0], P, [0.0]])
     indices, _ = scipy.signal.find_peaks(padded, prominence=prominence * P.max())
-    indices = indices - (P.size - 1)
+    indices = indices - max(P.size - 1, 1)
     indices = indices[indices >= 0]
     order = indices[np.argsort(P[indices])[::-1]][:limit]
     peaks = []

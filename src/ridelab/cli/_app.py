@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 import sys
-from typing import Annotated, Any
+from typing import Annotated, Any, NoReturn
 
 import numpy as np
 import typer
@@ -278,7 +278,7 @@ def road_command(
     x = np.arange(int(np.floor(total / step + 1e-9)) + 1) * step
     if isinstance(road, IsoRoad):
         road = road.realize(0.0, total, track_width=width)
-    elif width is not None:
+    elif width is not None and not isinstance(road, TrackPair):
         road = TrackPair(road, road)
     if x[-1] > road_end(road):
         raise ParameterError(
@@ -680,6 +680,14 @@ app.command("report")(report_command)
 app.command("reproduce")(reproduce_command)
 
 
+def _too_large(exc: Exception) -> NoReturn:
+    sys.stderr.write(
+        f"ridelab: error: not enough memory ({' '.join(str(exc).split())}); "
+        "use a shorter duration or length, or a coarser step\n"
+    )
+    raise SystemExit(2) from None
+
+
 def main(argv: list[str] | None = None) -> Any:
     """Run the command line; user errors exit with code 2 and one line on stderr."""
     try:
@@ -688,11 +696,11 @@ def main(argv: list[str] | None = None) -> Any:
         sys.stderr.write(f"ridelab: error: {exc}\n")
         raise SystemExit(2) from None
     except MemoryError as exc:  # e.g. a duration or length far beyond what was meant
-        sys.stderr.write(
-            f"ridelab: error: not enough memory ({' '.join(str(exc).split())}); "
-            "use a shorter duration or length, or a coarser step\n"
-        )
-        raise SystemExit(2) from None
+        _too_large(exc)
+    except ValueError as exc:  # numpy's refusal of an array beyond its address space
+        if "Maximum allowed size exceeded" not in str(exc):
+            raise
+        _too_large(exc)
     except typer.Abort:
         sys.stderr.write("ridelab: aborted\n")
         raise SystemExit(130) from None

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from functools import lru_cache
 from typing import Any, Literal
 
 import numpy as np
@@ -169,12 +168,6 @@ class Channel:
     element: str = ""
 
 
-@lru_cache(maxsize=64)
-def _zeros(size: int) -> FloatArray:
-    """Return a read-only row of zeros, shared (most rows of most channels are zero)."""
-    return _frozen(np.zeros(size), (size,), "zeros")
-
-
 def make_channel(
     label: str,
     unit: str,
@@ -193,7 +186,9 @@ def make_channel(
 
     def row(values: ArrayLike | None, size: int, what: str) -> FloatArray:
         if values is None:
-            return _zeros(size)
+            zeros = np.zeros(size)
+            zeros.setflags(write=False)
+            return zeros
         return _frozen(values, (size,), f"{label}.{what}")
 
     return Channel(
