@@ -279,3 +279,30 @@ def test_nonlinear_input_errors():
         simulate_nonlinear(model, t, [TireLiftOff(("wheel.suspension",))])
     with pytest.raises(ModelError, match="has none"):
         simulate_nonlinear(build_model(load_vehicle()), t, [TireLiftOff()])
+
+
+def test_a_step_under_a_damped_tyre_gives_the_dampers_impulse_in_both_paths():
+    # the road jumps by dr: the tyre damper's impulse jumps the wheel's rate by
+    # M^-1 Cr dr (the linear path's states q' - M^-1 Cr r are continuous across it)
+    from ridelab import Step
+
+    model = build_model(
+        load_vehicle("barton2018-quarter").with_parameters(
+            {"wheel.damping": 1500.0, "wheel.tire_damping": 300.0}
+        )
+    )
+    outputs = ["body.bounce", "wheel.hop", "wheel.hop_velocity", "wheel.tire_force"]
+    t, linear, nonlinear = run_both(model, Step(0.02, 5.0), 10.0, 1.5, 2e-4, [], outputs)
+    after = np.flatnonzero(t > 0.5)[0]
+    expected_jump = (np.linalg.solve(model.M, model.Cr) * 0.02)[1, 0]
+    # one sample after the step: the impulse, plus one step of the tyre spring's push
+    # (without the impulse the rate would be only that push, 0.018 m/s)
+    push = 192e3 * 0.02 / 45.4 * (t[after] - 0.5)
+    assert nonlinear["wheel.hop_velocity"][after] == pytest.approx(expected_jump + push, rel=0.02)
+    for i, label in enumerate(outputs):
+        scale = np.abs(linear.outputs[i]).max()
+        # past the step, which the linear path spreads over one sample: O(dt), 0.3-0.5 %
+        # here (5-7 % without the impulse)
+        late = t > 0.52
+        error = np.abs(nonlinear.outputs[i, late] - linear.outputs[i, late]).max()
+        assert error < 1e-2 * scale, label

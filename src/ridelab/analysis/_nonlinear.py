@@ -17,8 +17,8 @@ When to use which path
   for a free response; under a road to the linear path's interpolation of the
   road between samples, ``O(dt^2)`` (this path evaluates the road function
   itself), and ``O(dt)`` at a step in the road. Where a step meets a tyre with
-  damping, the linear path gives the damper's impulse (a jump of
-  ``M^-1 Cr dr`` in the rates) and this path does not: the two differ there.
+  damping, both give the damper's impulse, a jump of ``M^-1 Cr dr`` in the
+  rates (with lift-off, a step down gives none: a tyre cannot pull).
 
 Each element ``e`` of the linear model keeps its deflection
 ``delta_e = a_e . q + b_e . r`` (compression positive, from static
@@ -485,6 +485,14 @@ def simulate_nonlinear(
             if stop >= t[-1]:
                 break
             x, start = solution.y[:, -1], stop
+            rise = road.jump(stop) if hasattr(road, "jump") else None
+            if rise is not None and np.any(rise):
+                # a step under a damped tyre: the damper's impulse jumps the rates by
+                # M^-1 Cr dr, as in the linear path; a step down cannot pull a tyre that
+                # may lift off
+                if any(isinstance(nl, TireLiftOff) for nl in nonlinearities):
+                    rise = np.maximum(rise, 0.0)
+                x = np.concatenate([x[:n], x[n:] + M_inv @ (model.Cr @ rise)])
             continue
         which = next(j for j, times in enumerate(solution.t_events) if len(times))
         event = armed[which]

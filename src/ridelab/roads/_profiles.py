@@ -278,6 +278,11 @@ class Step:
         """Return the distance [m] of the step."""
         return (self.position,)
 
+    @property
+    def jumps(self) -> tuple[tuple[float, float], ...]:
+        """Return ``(distance, rise)`` [m] of each jump in the elevation."""
+        return ((self.position, self.height),)
+
     def elevation(self, x: ArrayLike) -> FloatArray:
         """Return the elevation [m] at distances ``x`` [m]."""
         return np.where(np.asarray(x, float) >= self.position, self.height, 0.0)

@@ -142,6 +142,16 @@ class RoadFunction:
         times = np.unique(np.asarray(times, float))
         return times[(times > t_start) & (times < t_end)]
 
+    def jump(self, time: float) -> np.ndarray:
+        """Return the rise [m] of each tyre's road at ``time`` [s]: non-zero at a step."""
+        rise = np.zeros(len(self.profiles))
+        for i, (profile, lag) in enumerate(zip(self.profiles, self.lags, strict=True)):
+            x = self.speed * time - lag
+            for position, height in getattr(profile, "jumps", ()):
+                if abs(x - position) <= 1e-9 * max(1.0, abs(position)):
+                    rise[i] += height
+        return rise
+
     def __call__(self, time: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """Return ``(r, r')`` [m, m/s] at ``time`` [s]."""
         t = np.atleast_1d(np.asarray(time, dtype=float))
