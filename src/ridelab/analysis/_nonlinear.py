@@ -405,6 +405,7 @@ def simulate_nonlinear(
     elif not max_step > 0:
         raise ParameterError("max_step", f"{max_step:g} s: expected a positive step")
     stops = np.append(breaks if breaks is not None else [], float(t[-1]))
+    may_lift = any(isinstance(nl, TireLiftOff) for nl in nonlinearities)
     n, m = model.n_dof, model.n_inputs
     law = _ForceLaw(model, nonlinearities)
     A = np.array([e.coordinate_map for e in model.elements]).reshape(-1, n)
@@ -490,7 +491,7 @@ def simulate_nonlinear(
                 # a step under a damped tyre: the damper's impulse jumps the rates by
                 # M^-1 Cr dr, as in the linear path; a step down cannot pull a tyre that
                 # may lift off
-                if any(isinstance(nl, TireLiftOff) for nl in nonlinearities):
+                if may_lift:
                     rise = np.maximum(rise, 0.0)
                 x = np.concatenate([x[:n], x[n:] + M_inv @ (model.Cr @ rise)])
             continue

@@ -235,7 +235,7 @@ class Pothole:
     @property
     def kinks(self) -> tuple[float, ...]:
         """Return the distances [m] where the profile or its slope is not smooth."""
-        return (self.position, self.position + self.length)
+        return self._bump().kinks
 
     def elevation(self, x: ArrayLike) -> FloatArray:
         """Return the elevation [m] at distances ``x`` [m]: an upside-down bump."""
