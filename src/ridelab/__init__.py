@@ -13,6 +13,7 @@ Examples
 """
 
 from ._errors import ModelError, ParameterError, RidelabError, VehicleFileError
+from ._version import __version__
 from .analysis._discrete import (
     DiscreteSystem,
     DisplacementInputSystem,
@@ -90,8 +91,6 @@ from .roads._profiles import Bump, Pothole, Profile, Ramp, RoadProfile, Sine, St
 from .roads._random import IsoRoad, isotropic_coherence
 from .roads._spec import parse_road
 from .roads._wheel_inputs import RoadFunction, TrackPair, input_lags, road_function, wheel_inputs
-
-__version__ = "0.1.0"
 
 __all__ = [
     "DEFAULT_PRESET",

@@ -15,6 +15,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ._errors import ParameterError
+from ._io import atomic_write
+
 __all__ = ["bode_figure", "check_figure_path", "psd_figure", "save_figure"]
 
 
@@ -30,8 +33,6 @@ def check_figure_path(path: str | Path) -> Path:
     ParameterError
         For another suffix.
     """
-    from ._errors import ParameterError
-
     path = Path(path)
     if path.suffix.lower() not in FIGURE_FORMATS:
         raise ParameterError("out", f"{str(path)!r}: expected a .png, .svg or .pdf file")
@@ -47,8 +48,6 @@ def save_figure(figure: Any, path: str | Path) -> Path:
         As :func:`check_figure_path` and :func:`ridelab._io.atomic_write`; nothing is
         written then.
     """
-    from ._io import atomic_write
-
     path = check_figure_path(path)
     kind = FIGURE_FORMATS[path.suffix.lower()]
     return atomic_write(

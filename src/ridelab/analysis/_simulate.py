@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError, ParameterError
 from ..models._linear import LinearModel
+from ..roads._wheel_inputs import RoadInput
 from ._discrete import (
     DisplacementInputSystem,
     Recurrence,
@@ -171,39 +172,6 @@ def _check_batch_time_step(stacked: dict[str, FloatArray], dt: float) -> None:
     if dt * SAMPLES_PER_PERIOD * bound > 2.0 * np.pi:
         # the bound may be loose: the exact spectrum decides, and names the mode
         _check_omega(float(np.max(np.abs(np.linalg.eigvals(stacked["A"])))), dt)
-
-
-@dataclass(frozen=True, eq=False)
-class RoadInput:
-    """Road elevations and their rates at the tyres, sampled in time.
-
-    Attributes
-    ----------
-    time
-        Sample times [s], uniform, shape ``(N,)``.
-    elevation
-        ``r``, road elevation under each tyre [m], shape ``(m, N)``.
-    rate
-        ``r'`` [m/s], shape ``(m, N)``.
-    inputs
-        Labels of the rows, e.g. ``("front.road", "rear.road")``.
-    """
-
-    time: FloatArray
-    elevation: FloatArray
-    rate: FloatArray
-    inputs: tuple[str, ...]
-
-    def __post_init__(self) -> None:
-        for name in ("time", "elevation", "rate"):
-            array = np.array(getattr(self, name), dtype=float)
-            if not np.all(np.isfinite(array)):
-                raise ParameterError(name, "road input contains non-finite values")
-            array.setflags(write=False)
-            object.__setattr__(self, name, array)
-        shape = (len(self.inputs), self.time.size)
-        if self.elevation.shape != shape or self.rate.shape != shape:
-            raise ModelError(f"road input arrays must have shape {shape}")
 
 
 @dataclass(frozen=True, eq=False)

@@ -69,6 +69,8 @@ from scipy.optimize import least_squares, linear_sum_assignment
 
 from .._errors import ModelError, ParameterError, did_you_mean
 from .._units import SI_SYMBOL, format_si
+from ..analysis._frequency import frequency_response
+from ..models._files import load_vehicle
 from ..models._linear import LinearModel
 from ..models._templates import build_model
 from ..models._vehicle import Vehicle, unit_of
@@ -649,7 +651,6 @@ class _Problem:
             )
         if self.frf:
             assert model is not None  # FRF data always rebuild the model
-            from ..analysis._frequency import frequency_response
 
             H = frequency_response(model, self.omegas, self.outputs).H
             for start, datum in self.frf:
@@ -940,8 +941,6 @@ def palli2022_mass_inertia() -> Identification:
     ['eigenvalue[1] real -0.74%', 'eigenvalue[1] imag -0.74%', 'eigenvalue[2] real -0.03%', \
 'eigenvalue[2] imag -0.37%']
     """
-    from ..models._files import load_vehicle
-
     return identify(
         load_vehicle("palli2022-innova"),
         {"body.mass": (1000.0, 5000.0), "body.pitch_inertia": (1000.0, 5000.0)},

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from .._errors import ParameterError
 from ._spec import SweepSpec, matching, metric_columns
+from ._sweep import evaluate_designs
 
 __all__ = ["OptimizationResult", "optimize"]
 
@@ -122,8 +123,6 @@ class _Problem:
         their bounds, and the gradient of ``[f, g]``, ``(k + c, P)``.
         """
         import pandas as pd
-
-        from ._sweep import evaluate_designs
 
         u = np.clip(np.asarray(u, dtype=float)[: len(self.ranges)], 0.0, 1.0)
         key = tuple(u.tolist())

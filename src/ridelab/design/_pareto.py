@@ -20,6 +20,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ParameterError, did_you_mean
+from .._units import SI_SYMBOL
+from ..models._vehicle import unit_of
 from ._spec import Constraint, feasible, worst
 
 __all__ = [
@@ -171,9 +173,6 @@ def grid_values(
 
 def _parameter_label(name: str) -> str:
     """``front.damping [N·s/m]``: a parameter column with its SI unit."""
-    from .._units import SI_SYMBOL
-    from ..models._vehicle import unit_of
-
     unit = unit_of(name)
     return f"{name} [{SI_SYMBOL.get(unit, unit)}]" if unit else name
 

@@ -54,8 +54,14 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 
 from .._errors import ParameterError, RidelabError, did_you_mean
 from .._units import to_si
+from ..analysis._ride import ride_outputs
+from ..models._files import KEY_KINDS, load_vehicle_or_structure
 from ..models._structure import Structure
+from ..models._templates import build_model
 from ..models._vehicle import Vehicle
+from ..roads._random import IsoRoad
+from ..roads._spec import parse_road
+from ..standards import iso_2631_1
 
 __all__ = [
     "METRIC_GROUPS",
@@ -394,10 +400,6 @@ def parse_spec(text: str, *, folder: str | Path = ".") -> SweepSpec:
     SpecError
         For malformed TOML or an invalid field, naming it.
     """
-    from ..models._files import KEY_KINDS, load_vehicle_or_structure
-    from ..roads._random import IsoRoad
-    from ..roads._spec import parse_road
-
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -424,10 +426,9 @@ def parse_spec(text: str, *, folder: str | Path = ".") -> SweepSpec:
     travel = None if data.travel is None else to_si(data.travel, "length", "travel")
     if travel is not None and not travel > 0:
         raise SpecError(f"travel: {travel:g} m must be positive")
-    from ..standards.iso_2631_1 import weighting as lookup
 
     try:
-        lookup(data.weighting)
+        iso_2631_1.weighting(data.weighting)
     except RidelabError as exc:
         raise SpecError(f"weighting: {exc}") from None
 
@@ -587,9 +588,6 @@ def _quantity_kind(base: Vehicle | Structure, name: str, key_kinds: dict[str, st
 
 def metric_columns(spec: SweepSpec) -> list[str]:
     """Return the names of the metric columns a sweep of ``spec`` writes, in order."""
-    from ..analysis._ride import ride_outputs
-    from ..models._templates import build_model
-
     model = build_model(spec.base)
     corners = [label.removesuffix(".road") for label in model.inputs]
     ride = ["body_acceleration_rms", "weighted_acceleration_rms"]

@@ -41,6 +41,20 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._errors import ParameterError, RidelabError
+from .._io import atomic_write
+from .._version import __version__
+from ..analysis._ride import ride_outputs
+from ..analysis._ride_batch import (
+    VariantFamily,
+    _static_tire_loads,
+    evaluate_ride,
+    modal_metrics,
+    pole_residue_batch,
+)
+from ..analysis._simulate import simulate_batch, time_grid
+from ..models._linear import make_channel
+from ..models._templates import build_model
+from ..roads._wheel_inputs import wheel_inputs
 from ._spec import SweepSpec, design_table, feasible, speed_label
 
 __all__ = [
@@ -108,8 +122,6 @@ _FAMILIES: dict[str, Any] = {}
 
 
 def _family(spec: SweepSpec) -> Any:
-    from ..analysis._ride_batch import VariantFamily
-
     family = _FAMILIES.get(spec.digest)
     if family is None:
         if len(_FAMILIES) >= 4:
@@ -126,13 +138,6 @@ def evaluate_designs(spec: SweepSpec, values: FloatArray) -> dict[str, FloatArra
     dict
         Column name (:func:`ridelab.design._spec.metric_columns`) to ``(V,)`` values.
     """
-    from ..analysis._ride_batch import (
-        _static_tire_loads,
-        evaluate_ride,
-        modal_metrics,
-        pole_residue_batch,
-    )
-
     values = np.atleast_2d(np.asarray(values, dtype=float))
     family = _family(spec)
     stacked = family.stack(values)
@@ -175,10 +180,6 @@ def _peak_models(
     spec: SweepSpec, family: Any, stacked: dict[str, FloatArray], values: FloatArray
 ) -> list[Any]:
     """Return each design's linear model with the ride outputs, for the time simulations."""
-    from ..analysis._ride import ride_outputs
-    from ..models._linear import make_channel
-    from ..models._templates import build_model
-
     base = build_model(spec.base)
     n, m = base.n_dof, base.n_inputs
     units = [
@@ -235,9 +236,6 @@ def _peaks(
 
     ``static`` holds each design's static tyre loads ``(V, corners)`` [N].
     """
-    from ..analysis._simulate import simulate_batch, time_grid
-    from ..roads._wheel_inputs import wheel_inputs
-
     t = time_grid(scenario.duration, scenario.dt)
     peak = np.empty((len(models), len(family.outputs)))
     # designs that put the tyres at different places see different inputs: group them
@@ -285,8 +283,6 @@ def evaluate_chunk(
 
 
 def _metadata(spec: SweepSpec) -> dict[bytes, bytes]:
-    from .. import __version__
-
     info = {
         "ridelab_version": __version__,
         "spec_digest": spec.digest,
@@ -309,8 +305,6 @@ def _write_part(
     """Write one chunk's part atomically (temporary file, rename)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
-
-    from .._io import atomic_write
 
     table = pa.table(columns).replace_schema_metadata(metadata)
     # No fsync: it costs the writing process about 20 ms of CPU a part here, taken from the

@@ -14,14 +14,17 @@ from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Any
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, create_model
+from pydantic import BaseModel, ValidationError, create_model
 
 from .._errors import ModelError, ParameterError, VehicleFileError, did_you_mean
-from .._units import KINDS, SI_SYMBOL, to_si
+from .._units import KINDS, SI_SYMBOL
+from ._file_base import _quantity, _Strict
 from ._linear import LinearModel
-from ._structure import Structure
+from ._model_files import parse_structure
+from ._structure import Structure, lower
+from ._templates import template_structure
 from ._vehicle import TEMPLATES, Body, Coil, Corner, Vehicle, check_template
 
 __all__ = [
@@ -62,18 +65,6 @@ KEY_KINDS: dict[str, str] = {
     "active_coils": "count",
     "shear_modulus": "modulus",
 }
-
-
-def _quantity(kind: str) -> Any:
-    def parse(value: Any) -> float:
-        # a ParameterError is a ValueError: pydantic keeps it in the error's context
-        return to_si(value, kind, "")
-
-    return Annotated[float, BeforeValidator(parse)]
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
 
 class _CoilFile(_Strict):
@@ -516,8 +507,6 @@ def read_vehicle_file(path: str | Path) -> Vehicle:
 
 def _parse_file(path: Path, data: dict[str, Any]) -> Vehicle | Structure:
     """Return a file's vehicle, or its user-defined model's parts; errors name the file."""
-    from ._model_files import parse_structure
-
     try:
         if _is_model_file(data):
             return parse_structure(_without_published(data))
@@ -584,8 +573,6 @@ def load_structure(name_or_path: str | Path | None = None) -> Structure:
     >>> [b.name for b in load_structure("ctms-bus").bodies]
     ['body', 'wheel']
     """
-    from ._templates import template_structure
-
     loaded = _load(name_or_path)[0]
     return loaded if isinstance(loaded, Structure) else template_structure(loaded)
 
@@ -637,8 +624,6 @@ def lowered(structure: Structure, name_or_path: str | Path | None) -> LinearMode
     VehicleFileError
         For a model that cannot be lowered (a rigid-body mode), naming the file.
     """
-    from ._structure import lower
-
     try:
         return lower(structure)
     except ModelError as exc:

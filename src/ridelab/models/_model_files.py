@@ -15,7 +15,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, Field, ValidationError
 
 from .._errors import ModelError, ParameterError, VehicleFileError, did_you_mean
-from ._files import _quantity, _Strict
+from ._file_base import _quantity, _Strict
 from ._structure import (
     AntiRollBar,
     Connection,

@@ -20,11 +20,35 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._errors import ParameterError, RidelabError, VehicleFileError, did_you_mean
+from ..analysis._frequency import (
+    frequency_response,
+    harmonic_steady_state,
+    road_frequency_response,
+    transfer_functions,
+)
 from ..analysis._modal import ModalAnalysis, modal_analysis
-from ..models._files import Published, PublishedValue
+from ..analysis._ride import ride_metrics
+from ..analysis._simulate import default_time_step, mode_initial_state, simulate, time_grid
+from ..analysis._spectra import psd, psd_peaks
+from ..models._files import (
+    DEFAULT_PRESET,
+    Published,
+    PublishedValue,
+    _preset_files,
+    load_model,
+    load_structure,
+    load_vehicle,
+    published_values,
+)
 from ..models._linear import LinearModel
-from ..models._structure import Structure
+from ..models._structure import Structure, lower
+from ..models._templates import template_structure
 from ..models._vehicle import Vehicle
+from ..roads._profiles import Sine
+from ..roads._random import IsoRoad
+from ..roads._spec import parse_road
+from ..roads._wheel_inputs import input_lags, wheel_inputs
+from ..standards.iso_8608 import class_spectrum
 
 __all__ = [
     "DEFAULT_ROAD",
@@ -445,10 +469,6 @@ def _resolve(
     model_or_vehicle: Any,
 ) -> tuple[LinearModel, Structure | None, Published, dict[str, str]]:
     """Return the model, its structure, its published values and its description."""
-    from ..models._files import load_model, load_structure, load_vehicle, published_values
-    from ..models._structure import lower
-    from ..models._templates import template_structure
-
     info = {"source": "", "description": ""}
     if model_or_vehicle is None or isinstance(model_or_vehicle, str | Path):
         structure = load_structure(model_or_vehicle)
@@ -477,8 +497,6 @@ def _description(name_or_path: str | Path | None) -> str:
     """Return a vehicle file's ``description`` (the Vehicle does not keep it)."""
     import tomllib
 
-    from ..models._files import DEFAULT_PRESET, _preset_files
-
     text = DEFAULT_PRESET if name_or_path is None else str(name_or_path)
     presets = _preset_files()
     try:
@@ -500,9 +518,6 @@ def _parameters(model: LinearModel, structure: Structure | None) -> tuple[Parame
 def _free_responses(
     model: LinearModel, modes: ModalAnalysis, duration: float
 ) -> tuple[FreeResponse, ...]:
-    from ..analysis._simulate import default_time_step, mode_initial_state, simulate, time_grid
-    from ..analysis._spectra import psd, psd_peaks
-
     dt = default_time_step(model)
     t = time_grid(duration, dt)
     fastest = max(
@@ -551,14 +566,6 @@ def _road_section(
     rear_phase: float | None,
     duration: float,
 ) -> RoadSection:
-    from ..analysis._frequency import harmonic_steady_state
-    from ..analysis._ride import ride_metrics
-    from ..analysis._simulate import default_time_step, simulate, time_grid
-    from ..roads._profiles import Sine
-    from ..roads._random import IsoRoad
-    from ..roads._spec import parse_road
-    from ..roads._wheel_inputs import input_lags, wheel_inputs
-
     road = parse_road(road_spec) if isinstance(road_spec, str) else road_spec
     spec = road_spec if isinstance(road_spec, str) else repr(road_spec)
     if not model.input_positions:
@@ -649,12 +656,6 @@ def body_outputs(model: LinearModel) -> tuple[str, ...]:
 def _frequency_section(
     model: LinearModel, modes: ModalAnalysis, speed: float, points: int
 ) -> FrequencySection:
-    from ..analysis._frequency import (
-        frequency_response,
-        road_frequency_response,
-        transfer_functions,
-    )
-
     fastest = max([m.natural_frequency_hz for m in modes.modes] + [0.0])
     f = np.geomspace(BODE_MIN_HZ, max(BODE_MAX_HZ, 3.0 * fastest), points)
     omega = 2.0 * np.pi * f
@@ -699,9 +700,6 @@ def _frequency_section(
 def _ride_section(
     model: LinearModel, classes: Sequence[str], speeds: Sequence[float]
 ) -> RideSection:
-    from ..analysis._ride import ride_metrics
-    from ..standards.iso_8608 import class_spectrum
-
     tracks = "identical"
     rows = []
     try:
@@ -859,8 +857,6 @@ def report_data(
         if not (np.isfinite(value) and value >= 1.0):
             raise ParameterError(name, f"{value:g} s must be at least 1 s")
     if isinstance(road, str):
-        from ..roads._spec import parse_road
-
         parse_road(road)  # a bad spec fails before any work
 
     step("modes")

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from ..models._structure import Connection
+from ..plotting import bode_figure, psd_figure
 from ._data import FreeResponse, FrequencySection, ReportData, RideSection, RoadSection
 
 __all__ = [
@@ -339,8 +340,6 @@ def free_psd_figure(free: FreeResponse, unit: str) -> Any:
     -------
     matplotlib.figure.Figure
     """
-    from ..plotting import psd_figure
-
     i = list(free.peaks_hz).index(free.dominant)
     figure = psd_figure(
         free.spectrum_hz,
@@ -415,8 +414,6 @@ def bode_figures(frequency: FrequencySection) -> dict[str, Any]:
     dict
         ``{output label: Figure}``.
     """
-    from ..plotting import bode_figure
-
     figures = {}
     for i, (output, unit) in enumerate(zip(frequency.outputs, frequency.units, strict=True)):
         labels = [

@@ -29,7 +29,9 @@ import numpy as np
 from .._errors import ParameterError
 from .._io import umask
 from .._units import SI_SYMBOL
+from .._version import __version__
 from ._data import ReportData
+from ._figures import report_figures
 
 __all__ = [
     "RENDER_STEPS",
@@ -197,8 +199,6 @@ def render_html(
     str
         The HTML, self-contained.
     """
-    from .. import __version__
-
     template = _environment().get_template("report.html.j2")
     return template.render(
         data=data,
@@ -269,8 +269,6 @@ def write_report(
         If ``out`` is a file, a folder with other contents, or in a folder that does not
         exist. Nothing is written then, nor on any other error.
     """
-    from ._figures import report_figures
-
     step = progress or (lambda name: None)
     out = Path(out)
     check_report_folder(out)

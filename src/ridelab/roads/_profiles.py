@@ -26,16 +26,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal, Protocol, runtime_checkable
+from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ParameterError
 from .._units import format_si
-
-if TYPE_CHECKING:
-    from ._wheel_inputs import TrackPair
 
 __all__ = [
     "Bump",
@@ -45,6 +42,7 @@ __all__ = [
     "RoadProfile",
     "Sine",
     "Step",
+    "TrackPair",
     "read_profile_csv",
 ]
 
@@ -399,6 +397,20 @@ class Profile:
         return np.where(inside, gradient[segment], 0.0)
 
 
+@dataclass(frozen=True)
+class TrackPair:
+    """Left and right tracks of a road (for the full car).
+
+    Parameters
+    ----------
+    left, right
+        The profiles under the left (``y > 0``) and right tyres.
+    """
+
+    left: RoadProfile
+    right: RoadProfile
+
+
 def read_profile_csv(path: str | Path) -> Profile | TrackPair:
     """Read a measured profile from a CSV file of distances and elevations [m].
 
@@ -413,8 +425,6 @@ def read_profile_csv(path: str | Path) -> Profile | TrackPair:
         NaN or non-increasing distances.
     """
     import pandas as pd
-
-    from ._wheel_inputs import TrackPair
 
     path = Path(path)
     try:

@@ -36,8 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ParameterError
 from ..standards.iso_8608 import RoughnessSpectrum, synthesize
-from ._profiles import Profile
-from ._wheel_inputs import TrackPair
+from ._profiles import Profile, TrackPair
 
 __all__ = ["IsoRoad", "isotropic_coherence"]
 

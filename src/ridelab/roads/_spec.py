@@ -21,7 +21,7 @@ from __future__ import annotations
 from typing import Any
 
 from .._errors import ParameterError, did_you_mean
-from .._units import to_si
+from .._units import KINDS, to_si
 from ..standards.iso_8608 import N_MAX, N_MIN, RoughnessSpectrum, class_spectrum
 from ._profiles import Bump, Pothole, Ramp, Sine, Step, read_profile_csv
 from ._random import DEFAULT_DX, IsoRoad
@@ -115,8 +115,6 @@ def parse_road(text: str) -> Any:
         raw[key] = value.strip()
     for key, (_, required) in keys.items():
         if required and key not in raw:
-            from .._units import KINDS
-
             quantity = keys[key][0]
             expected = f"; expected {KINDS[quantity][1]}" if quantity in KINDS else ""
             raise ParameterError(f"{kind}.{key}", f"missing{expected}")

@@ -16,28 +16,55 @@ from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError, ParameterError
-from ..analysis._simulate import RoadInput
 from ..models._linear import LinearModel
-from ._profiles import RoadProfile, Sine
+from ._profiles import RoadProfile, Sine, TrackPair
 
-__all__ = ["RandomRoad", "RoadFunction", "TrackPair", "input_lags", "road_function", "wheel_inputs"]
+__all__ = [
+    "RandomRoad",
+    "RoadFunction",
+    "RoadInput",
+    "input_lags",
+    "road_function",
+    "wheel_inputs",
+]
+
+FloatArray = NDArray[np.float64]
 
 
-@dataclass(frozen=True)
-class TrackPair:
-    """Left and right tracks of a road (for the full car).
+@dataclass(frozen=True, eq=False)
+class RoadInput:
+    """Road elevations and their rates at the tyres, sampled in time.
 
-    Parameters
+    Attributes
     ----------
-    left, right
-        The profiles under the left (``y > 0``) and right tyres.
+    time
+        Sample times [s], uniform, shape ``(N,)``.
+    elevation
+        ``r``, road elevation under each tyre [m], shape ``(m, N)``.
+    rate
+        ``r'`` [m/s], shape ``(m, N)``.
+    inputs
+        Labels of the rows, e.g. ``("front.road", "rear.road")``.
     """
 
-    left: RoadProfile
-    right: RoadProfile
+    time: FloatArray
+    elevation: FloatArray
+    rate: FloatArray
+    inputs: tuple[str, ...]
+
+    def __post_init__(self) -> None:
+        for name in ("time", "elevation", "rate"):
+            array = np.array(getattr(self, name), dtype=float)
+            if not np.all(np.isfinite(array)):
+                raise ParameterError(name, "road input contains non-finite values")
+            array.setflags(write=False)
+            object.__setattr__(self, name, array)
+        shape = (len(self.inputs), self.time.size)
+        if self.elevation.shape != shape or self.rate.shape != shape:
+            raise ModelError(f"road input arrays must have shape {shape}")
 
 
 @runtime_checkable

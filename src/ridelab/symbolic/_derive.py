@@ -28,6 +28,8 @@ from sympy.physics.mechanics import dynamicsymbols
 
 from .._errors import ModelError
 from ..models._structure import Connection, Quantity, Structure
+from ..models._templates import template_structure
+from ..models._vehicle import Vehicle
 from ._lagrange import TIME, LagrangeEquations, lagrange_equations
 
 __all__ = ["Derivation", "derive"]
@@ -400,9 +402,6 @@ def derive(model: Any) -> Derivation:
     >>> d.equations.K[1, 1]
     a**2*k_f + b**2*k_r
     """
-    from ..models._templates import template_structure
-    from ..models._vehicle import Vehicle
-
     if isinstance(model, Vehicle):
         structure = template_structure(model)
     elif isinstance(model, Structure):
