@@ -22,9 +22,11 @@ run: $(VENV)/.installed
 	$(BIN)/ridelab reproduce palli2022 --out out
 	@echo "open $(abspath out/report.html) in a browser"
 
+# ruff, then the layers and the absence of import cycles ([tool.importlinter] in pyproject.toml)
 lint: $(VENV)/.installed-dev
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+	$(BIN)/lint-imports --no-cache
 
 # the report's browser test needs a headless Chromium (Debian's package; root here and on CI)
 chromium:

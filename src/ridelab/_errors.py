@@ -7,13 +7,13 @@ name the field, the value with its unit and what was expected, on one line.
 
 from __future__ import annotations
 
+import difflib
+
 __all__ = ["ModelError", "ParameterError", "RidelabError", "VehicleFileError", "did_you_mean"]
 
 
 def did_you_mean(word: str, choices: list[str], *, n: int = 1, cutoff: float = 0.6) -> str:
     """Return `` (did you mean 'a', 'b'?)`` for the closest choices, or an empty string."""
-    import difflib
-
     close = difflib.get_close_matches(str(word), list(choices), n=n, cutoff=cutoff)
     return f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
 

@@ -53,7 +53,7 @@ SI_SYMBOL: dict[str, str] = {
 
 @lru_cache(maxsize=1)
 def _registry() -> Any:
-    import pint
+    import pint  # heavy: only when a value has units
 
     return pint.UnitRegistry()
 
@@ -127,7 +127,7 @@ def to_si(value: Any, kind: str, field: str) -> float:
 
 
 def _parse(text: str, unit: str, expected: str, field: str) -> float:
-    import pint
+    import pint  # heavy: only when a value has units
 
     ureg = _registry()
     try:

@@ -88,7 +88,7 @@ def bode_figure(
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure  # heavy: only when drawing
 
     f = np.asarray(frequency_hz, dtype=float)
     H = np.asarray(response, dtype=complex).reshape(f.size, -1)
@@ -138,7 +138,7 @@ def psd_figure(
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure  # heavy: only when drawing
 
     f = np.asarray(frequency_hz, dtype=float)
     P = np.asarray(density, dtype=float)

@@ -13,6 +13,7 @@ evaluation.
 
 from __future__ import annotations
 
+import fnmatch
 from dataclasses import dataclass
 from typing import Any
 
@@ -88,8 +89,6 @@ class _Problem:
     """
 
     def __init__(self, spec: SweepSpec, objective: str, names: list[str]) -> None:
-        import fnmatch
-
         self.spec = spec
         self.ranges = spec.parameters
         self.evaluations = 0
@@ -122,7 +121,7 @@ class _Problem:
         The objective columns ``f`` ``(k,)``, the constraints ``g >= 0`` ``(c,)`` scaled by
         their bounds, and the gradient of ``[f, g]``, ``(k + c, P)``.
         """
-        import pandas as pd
+        import pandas as pd  # heavy: only when the optimiser evaluates
 
         u = np.clip(np.asarray(u, dtype=float)[: len(self.ranges)], 0.0, 1.0)
         key = tuple(u.tolist())
@@ -164,7 +163,7 @@ def optimize(spec: SweepSpec, *, method: str | None = None) -> OptimizationResul
     ParameterError
         If the spec has no ``[optimize]`` table or names an unknown method.
     """
-    import scipy.optimize
+    import scipy.optimize  # heavy: only when optimising
 
     if spec.optimize is None:
         raise ParameterError(

@@ -186,7 +186,7 @@ def contour_figure(results: Any, x: str, y: str, metric: str, *, levels: int = 1
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
+    import matplotlib  # heavy: only when drawing
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
@@ -220,7 +220,7 @@ def carpet_figure(results: Any, first: str, second: str, x_metric: str, y_metric
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
+    import matplotlib  # heavy: only when drawing
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt

@@ -640,7 +640,7 @@ def design_table(spec: SweepSpec) -> FloatArray:
         mesh = np.meshgrid(*axes, indexing="ij")
         unit = np.stack([m.ravel() for m in mesh], axis=1)
     elif spec.method == "lhs":
-        from scipy.stats import qmc
+        from scipy.stats import qmc  # heavy: only for a Latin hypercube
 
         unit = qmc.LatinHypercube(d=P, rng=np.random.default_rng(spec.seed)).random(spec.count)
     else:

@@ -57,6 +57,9 @@ from ..models._templates import build_model
 from ..roads._wheel_inputs import wheel_inputs
 from ._spec import SweepSpec, design_table, feasible, speed_label
 
+# pyarrow, pandas, dask, distributed and rich are imported in the functions that use them:
+# each is heavy, and what a worker runs (evaluate_chunk) needs none of them
+
 __all__ = [
     "SweepInterruptedError",
     "SweepSummary",

@@ -22,7 +22,6 @@ from .._errors import ModelError, ParameterError, VehicleFileError, did_you_mean
 from .._units import KINDS, SI_SYMBOL
 from ._file_base import _quantity, _Strict
 from ._linear import LinearModel
-from ._model_files import parse_structure
 from ._structure import Structure, lower
 from ._templates import template_structure
 from ._vehicle import TEMPLATES, Body, Coil, Corner, Vehicle, check_template
@@ -507,6 +506,10 @@ def read_vehicle_file(path: str | Path) -> Vehicle:
 
 def _parse_file(path: Path, data: dict[str, Any]) -> Vehicle | Structure:
     """Return a file's vehicle, or its user-defined model's parts; errors name the file."""
+    # only a user-defined model file needs its parser: building its pydantic models would
+    # add about 15 ms to every `import ridelab` (and CLI call)
+    from ._model_files import parse_structure
+
     try:
         if _is_model_file(data):
             return parse_structure(_without_published(data))

@@ -27,7 +27,7 @@ state-space form uses the states ``x = [q, q']`` and the inputs
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -234,7 +234,7 @@ class StateSpace:
         -------
         scipy.signal.StateSpace
         """
-        from scipy import signal
+        from scipy import signal  # heavy: only for the export
 
         return signal.StateSpace(self.A, self.B, self.C, self.D)
 
@@ -248,7 +248,7 @@ class StateSpace:
         -------
         control.StateSpace
         """
-        import control
+        import control  # optional (the dev extra): only for the export
 
         def names(labels: tuple[str, ...]) -> list[str]:
             return [label.replace(".", "/") for label in labels]
@@ -404,8 +404,6 @@ class LinearModel:
         -------
         LinearModel
         """
-        from dataclasses import replace
-
         return replace(self, channels=self.channels + tuple(channels))
 
     def state_space(self, outputs: Sequence[str] | None = None) -> StateSpace:

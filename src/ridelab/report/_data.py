@@ -11,6 +11,7 @@ the figures are not included).
 
 from __future__ import annotations
 
+import tomllib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -495,8 +496,6 @@ def _resolve(
 
 def _description(name_or_path: str | Path | None) -> str:
     """Return a vehicle file's ``description`` (the Vehicle does not keep it)."""
-    import tomllib
-
     text = DEFAULT_PRESET if name_or_path is None else str(name_or_path)
     presets = _preset_files()
     try:

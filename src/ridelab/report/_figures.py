@@ -38,7 +38,7 @@ COMFORT_LINES = (
 
 
 def _figure(width: float, height: float) -> Any:
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure  # heavy: only when drawing
 
     return Figure(figsize=(width, height), layout="constrained")
 

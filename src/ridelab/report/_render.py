@@ -160,7 +160,7 @@ def captions(data: ReportData) -> dict[str, str]:
 
 
 def _environment() -> Any:
-    import jinja2
+    import jinja2  # only when rendering a page
 
     environment = jinja2.Environment(
         loader=jinja2.PackageLoader("ridelab.report", "templates"),

@@ -424,7 +424,7 @@ def read_profile_csv(path: str | Path) -> Profile | TrackPair:
         If the file cannot be read, lacks the columns, or has non-numeric,
         NaN or non-increasing distances.
     """
-    import pandas as pd
+    import pandas as pd  # heavy: only when reading a CSV file
 
     path = Path(path)
     try:

@@ -178,7 +178,7 @@ def weighting_filter(name: str, fs: float) -> NDArray[np.float64]:
             f"{fs:g} Hz is too low for {w.name}: its band reaches {w.f2:g} Hz "
             f"(need > {2 * w.f2:g} Hz)",
         )
-    import scipy.signal
+    import scipy.signal  # heavy: only when filtering a record
 
     num, den = w.analog()
     z, p, k = scipy.signal.tf2zpk(num, den)
@@ -200,7 +200,7 @@ def _record(acceleration: ArrayLike, fs: float) -> FloatArray:
 
 def weighted_acceleration(acceleration: ArrayLike, fs: float, name: str = "Wk") -> FloatArray:
     """Return the frequency-weighted acceleration [m/s^2] of a record sampled at ``fs`` [Hz]."""
-    import scipy.signal
+    import scipy.signal  # heavy: only when filtering a record
 
     a = _record(acceleration, fs)
     return scipy.signal.sosfilt(weighting_filter(name, fs), a)
