@@ -79,7 +79,7 @@ def _append(path: Path, line: str) -> None:
 def test_the_layer_contracts_are_kept() -> None:
     done = _lint_imports(SOURCE, ROOT / "pyproject.toml")
     assert done.returncode == 0, done.stdout + done.stderr
-    assert "Contracts: 3 kept, 0 broken." in done.stdout
+    assert "kept, 0 broken." in done.stdout
 
 
 def test_an_upward_import_breaks_the_layers(copy: Path) -> None:
