@@ -161,12 +161,14 @@ def test_ride_metrics_of_a_quarter_car_scale_with_road_roughness():
 
 @pytest.mark.parametrize("template", TEMPLATE_NAMES)
 def test_pole_residue_and_second_order_solve_agree(template):
-    from ridelab.analysis._frequency import _second_order_response
+    # the two evaluations inside the one frequency-response path, on the same model
+    from ridelab.analysis._frequency import _direct_response
+    from ridelab.models._stack import LinearStack
 
     model = build_model(find(vehicles(template), lambda v: True))
     omega = np.geomspace(0.1, 500.0, 300)
     a = frequency_response(model, omega).H
-    b = _second_order_response(model, omega, model.channels).H
+    b = _direct_response(LinearStack.from_models([model]), np.array([0]), omega)[0]
     scale = np.max(np.abs(b), axis=(0, 2), keepdims=True)
     assert np.max(np.abs(a - b) / np.maximum(scale, 1e-300)) < 1e-11
 

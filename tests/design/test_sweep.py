@@ -430,24 +430,6 @@ def test_peaks_equal_a_simulation_per_design(second, low, high):
         )
 
 
-def test_batch_follows_ride_metrics_if_the_grid_rule_changes(monkeypatch):
-    # as if quadrature_grid had changed under the compiled and the vectorised copies of
-    # its rule: the batch notices on the first variant and takes the scalar rule's grids
-    from ridelab.analysis import _ride_batch
-
-    def stale(poles, low, high, lag=0.0):
-        nodes, weights = _ride_batch_grids(poles, low, high, lag)
-        return nodes * (1 + 1e-6), weights
-
-    _ride_batch_grids = _ride_batch.quadrature_grids
-    monkeypatch.setattr(_ride_batch, "_grid_rule_holds", lambda *args: False)
-    monkeypatch.setattr(_ride_batch, "quadrature_grids", stale)
-    parameters = {"front.damping": [900.0, 2500.0, 4000.0]}
-    spectrum = class_spectrum("C")
-    batch = ride_metrics_batch(HALF_CAR, parameters, spectrum, [25.0], seat=(0.4, 0.0))
-    assert _compare(batch, HALF_CAR, parameters, spectrum, [25.0], seat=(0.4, 0.0)) < 1e-9
-
-
 def test_batch_equals_ride_metrics_on_a_user_model():
     structure = ridelab.load_structure(EXAMPLES / "seat-driver-half-car.toml")
     spectrum = class_spectrum("C")

@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 from threadpoolctl import ThreadpoolController
 
 from ..models._linear import LinearModel
+from ..models._stack import LinearStack
 
 __all__ = [
     "DiscreteSystem",
@@ -38,7 +39,6 @@ __all__ = [
     "displacement_input_form",
     "foh_matrices",
     "recurrence_form",
-    "stack_displacement_input_forms",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -83,6 +83,8 @@ def displacement_input_form(
 ) -> DisplacementInputSystem:
     """Return the displacement-input realisation of a model (see the module notes).
 
+    The single-model view of :meth:`ridelab.models.LinearStack.first_order`.
+
     Parameters
     ----------
     model
@@ -94,12 +96,8 @@ def displacement_input_form(
     -------
     DisplacementInputSystem
     """
-    chosen = model.channels if outputs is None else tuple(model.channel(o) for o in outputs)
-    labels = tuple(ch.label for ch in chosen)
-    stacked = {
-        name: array[0] for name, array in stack_displacement_input_forms([model], labels).items()
-    }
-    A, B, Cy, Dy, Ey, G = (stacked[k] for k in ("A", "B", "Cy", "Dy", "Ey", "G"))
+    form = LinearStack.from_models([model], outputs).first_order()
+    A, B, Cy, Dy, Ey, G = (array[0] for array in (form.A, form.B, form.C, form.D, form.E, form.G))
     for array in (A, B, Cy, Dy, Ey, G):
         array.setflags(write=False)
     return DisplacementInputSystem(
@@ -109,101 +107,10 @@ def displacement_input_form(
         Dy=Dy,
         Ey=Ey,
         G=G,
-        outputs=tuple(ch.label for ch in chosen),
-        units=tuple(ch.unit for ch in chosen),
+        outputs=form.outputs,
+        units=form.output_units,
         inputs=model.inputs,
     )
-
-
-def stack_displacement_input_forms(
-    models: Sequence[LinearModel], outputs: Sequence[str]
-) -> dict[str, FloatArray]:
-    """Return the displacement-input matrices of models of one structure, stacked on a first axis.
-
-    Returns
-    -------
-    dict
-        ``A, B, Cy, Dy, Ey, G`` (module notes) and the models' ``M, C, K``, each
-        ``(n_models, ...)``.
-    """
-    first = models[0]
-    chosen = _channel_indices(first, outputs)
-    if all(model.channel_labels == first.channel_labels for model in models):
-        flat = np.stack([model.channel_matrix for model in models])[:, chosen]
-    else:  # models with other channels: each its own lookup
-        flat = np.stack(
-            [model.channel_matrix[_channel_indices(model, outputs)] for model in models]
-        )
-    M = np.stack([m.M for m in models])
-    C = np.stack([m.C for m in models])
-    K = np.stack([m.K for m in models])
-    Kr = np.stack([m.Kr for m in models])
-    Cr = np.stack([m.Cr for m in models])
-    n, m = first.n_dof, first.n_inputs
-    edges = np.cumsum([0, n, n, n, m, m])
-    rows = {
-        name: flat[:, :, edges[i] : edges[i + 1]]
-        for i, name in enumerate(("displacement", "velocity", "acceleration", "road", "road_rate"))
-    }
-    realisation = stacked_realisation(
-        M,
-        C,
-        K,
-        Kr,
-        Cr,
-        rows["displacement"],
-        rows["velocity"],
-        rows["acceleration"],
-        rows["road"],
-        rows["road_rate"],
-    )
-    return {**realisation, "M": M, "C": C, "K": K}
-
-
-def stacked_realisation(
-    M: FloatArray,
-    C: FloatArray,
-    K: FloatArray,
-    Kr: FloatArray,
-    Cr: FloatArray,
-    Dq: FloatArray,
-    Dv: FloatArray,
-    Da: FloatArray,
-    Er: FloatArray,
-    Erd: FloatArray,
-) -> dict[str, FloatArray]:
-    """Return the displacement-input matrices (module notes) of stacked linear forms.
-
-    ``M, C, K`` are ``(V, n, n)``, ``Kr, Cr`` ``(V, n, m)``; the output rows on ``q, q',
-    q'', r, r'`` are ``Dq, Dv, Da`` ``(V, p, n)`` and ``Er, Erd`` ``(V, p, m)``.
-
-    Returns
-    -------
-    dict
-        ``A, B, Cy, Dy, Ey, G``, each ``(V, ...)``.
-    """
-    V, n, _ = M.shape
-    Minv = np.linalg.inv(M)
-    Minv_K, Minv_C = Minv @ K, Minv @ C
-    G = Minv @ Cr
-    H = Minv @ (Kr - C @ G)
-    A = np.zeros((V, 2 * n, 2 * n))
-    A[:, :n, n:] = np.eye(n)
-    A[:, n:, :n] = -Minv_K
-    A[:, n:, n:] = -Minv_C
-    Cy = np.concatenate([Dq - Da @ Minv_K, Dv - Da @ Minv_C], axis=2)
-    Dy = Er + Dv @ G + Da @ H
-    Ey = Erd + Da @ G
-    return {"A": A, "B": np.concatenate([G, H], axis=1), "Cy": Cy, "Dy": Dy, "Ey": Ey, "G": G}
-
-
-def _channel_indices(model: LinearModel, labels: Sequence[str]) -> list[int]:
-    """Return the positions of the channels called ``labels`` in ``model.channels``.
-
-    An unknown label goes to ``model.channel``, which raises with a suggestion.
-    """
-    index = {label: i for i, label in enumerate(model.channel_labels)}
-    return [index[label] if label in index else model.channel(label) for label in labels]
 
 
 @lru_cache(maxsize=1)

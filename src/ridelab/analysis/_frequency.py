@@ -15,15 +15,17 @@ by a tyre ``d`` metres behind the front one is delayed by ``d / V``: a factor
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._errors import ParameterError
 from ..models._linear import LinearModel
-from ._discrete import displacement_input_form, stack_displacement_input_forms
+from ..models._stack import FirstOrderForm, LinearStack
+from ..roads._wheel_inputs import input_lags
+from ._discrete import displacement_input_form
 
 __all__ = [
     "EIGENVECTOR_CONDITION_LIMIT",
@@ -35,6 +37,7 @@ __all__ = [
     "harmonic_steady_state",
     "pole_residue_form",
     "road_frequency_response",
+    "stack_response",
     "transfer_functions",
 ]
 
@@ -69,104 +72,140 @@ class FrequencyResponse:
 
 #: Eigenvector condition number [-] above which the pole-residue form is not trusted
 #: (near-repeated or defective modes) and the batched second-order solve is used instead.
-EIGENVECTOR_CONDITION_LIMIT = 1e8
-
-#: Pole-residue forms by model (weakly: a form goes with its model) and channel selection.
-_FORMS: weakref.WeakKeyDictionary[LinearModel, dict[tuple[str, ...], PoleResidueForm]] = (
-    weakref.WeakKeyDictionary()
-)
-_FORMS_PER_MODEL = 8
+#: The form's relative error is about the condition number times the unit roundoff, so
+#: 1e5 keeps it near 1e-11 (a defective pair, whose eigenvectors are parallel to within
+#: the square root of the roundoff, has a condition number of 1e7 to 1e9).
+EIGENVECTOR_CONDITION_LIMIT = 1e5
 
 
 @dataclass(frozen=True, eq=False)
 class PoleResidueForm:
-    """``H(jw) = right diag(1 / (jw - eigenvalues)) left + Dy + jw Ey`` of chosen channels.
+    """``H(jw) = right diag(1 / (jw - eigenvalues)) left + D + jw E`` of ``V`` variants.
 
     Attributes
     ----------
     eigenvalues
-        Eigenvalues of the state matrix [rad/s], ``(2n,)``.
+        Eigenvalues of the state matrices [rad/s], ``(V, N)``.
     left
-        ``V^-1 B``, ``(2n, m)`` (``V`` the eigenvectors).
+        ``V^-1 B``, ``(V, N, m)`` (``V`` the eigenvectors).
     right
-        ``Cy V``, ``(p, 2n)``.
-    Dy, Ey
-        Feedthroughs of ``r`` and ``r'``, ``(p, m)``.
+        ``C V``, ``(V, p, N)``.
+    D, E
+        Feedthroughs of ``r`` and ``r'``, ``(V, p, m)``.
     condition
-        1-norm condition number of the eigenvectors [-] (within a factor ``2n`` of the
-        2-norm one): the form is exact to rounding only below
-        :data:`EIGENVECTOR_CONDITION_LIMIT`.
-    outputs, units
-        Channel labels and SI units.
+        ``(V,)``: 1-norm condition number of each variant's eigenvectors [-] (within a
+        factor ``N`` of the 2-norm one); ``inf`` for a defective variant.
     """
 
     eigenvalues: NDArray[np.complex128]
     left: NDArray[np.complex128]
     right: NDArray[np.complex128]
-    Dy: NDArray[np.float64]
-    Ey: NDArray[np.float64]
-    condition: float
-    outputs: tuple[str, ...]
-    units: tuple[str, ...]
+    D: NDArray[np.float64]
+    E: NDArray[np.float64]
+    condition: NDArray[np.float64]
 
     @property
-    def trusted(self) -> bool:
-        """True when the eigenvectors are well conditioned enough for the form."""
+    def trusted(self) -> NDArray[np.bool_]:
+        """``(V,)``: the eigenvectors are well enough conditioned for the form."""
         return self.condition < EIGENVECTOR_CONDITION_LIMIT
 
 
-def pole_residue_form(model: LinearModel, outputs: Sequence[str] | None = None) -> PoleResidueForm:
-    """Return the pole-residue form of the displacement-input realisation's channels.
+def pole_residue_form(form: FirstOrderForm) -> PoleResidueForm:
+    """Return the pole-residue forms of first-order realisations, from one eigendecomposition each.
 
-    One eigendecomposition of the state matrix ``A = V diag(lambda) V^-1`` turns
-    ``Cy (jw I - A)^-1 B`` into ``(Cy V) diag(1 / (jw - lambda)) (V^-1 B)``. Models are
-    frozen, so the form is kept for each model (by identity, while the model lives) and
-    channel selection: a second call is a dictionary look-up.
+    ``A = V diag(lambda) V^-1`` turns ``C (jw I - A)^-1 B`` into
+    ``(C V) diag(1 / (jw - lambda)) (V^-1 B)``.
 
     Parameters
     ----------
-    model
-        The linear model.
-    outputs
-        Channel labels, all if omitted.
+    form
+        The variants' first-order forms (:meth:`ridelab.models.LinearStack.first_order`).
 
     Returns
     -------
     PoleResidueForm
     """
-    labels = model.channel_labels if outputs is None else tuple(outputs)
-    forms = _FORMS.get(model)
-    if forms is not None and labels in forms:
-        return forms[labels]
-    units = tuple(model.channel(o).unit for o in labels)  # raises for an unknown label
-    # the stacked form of one model: its wrapper would only repeat the channel look-ups
-    stacked = stack_displacement_input_forms([model], labels)
-    A, B, Cy, Dy, Ey = (stacked[name][0] for name in ("A", "B", "Cy", "Dy", "Ey"))
-    eigenvalues, vectors = np.linalg.eig(A)
+    eigenvalues, vectors = np.linalg.eig(form.A)
     try:
         inverse = np.linalg.inv(vectors)
-    except np.linalg.LinAlgError:  # defective: exactly dependent eigenvectors
+    except np.linalg.LinAlgError:  # some variant is defective: invert one by one
         inverse = np.full_like(vectors, np.nan)
+        for v in range(len(vectors)):
+            try:
+                inverse[v] = np.linalg.inv(vectors[v])
+            except np.linalg.LinAlgError:  # exactly dependent eigenvectors
+                pass
     # 1-norm condition number from the inverse needed anyway (an SVD would cost as much as eig)
-    condition = float(np.abs(vectors).sum(axis=0).max() * np.abs(inverse).sum(axis=0).max())
-    form = PoleResidueForm(
+    condition = np.abs(vectors).sum(axis=1).max(axis=1) * np.abs(inverse).sum(axis=1).max(axis=1)
+    return PoleResidueForm(
         eigenvalues=eigenvalues,
-        left=inverse @ B,
-        right=Cy @ vectors,
-        Dy=Dy,
-        Ey=Ey,
-        condition=condition if np.isfinite(condition) else float("inf"),
-        outputs=labels,
-        units=units,
+        left=inverse @ form.B,
+        right=form.C @ vectors,
+        D=form.D,
+        E=form.E,
+        condition=np.where(np.isfinite(condition), condition, np.inf),
     )
-    for array in (form.eigenvalues, form.left, form.right, form.Dy, form.Ey):
-        array.setflags(write=False)
+
+
+def stack_response(
+    stack: LinearStack, omega: ArrayLike, forms: PoleResidueForm | None = None
+) -> NDArray[np.complex128]:
+    """Return the frequency responses of stacked variants, ``(V, K, p, m)``.
+
+    Every path that computes a frequency response comes here: the pole-residue form of
+    each variant where its eigenvectors are well conditioned, and the direct solve
+    ``(K - w^2 M + jw C) Q = Kr + jw Cr`` (module notes) of the others.
+
+    Parameters
+    ----------
+    stack
+        The variants' linear forms and output rows.
+    omega
+        Angular frequencies [rad/s], ``(K,)``.
+    forms
+        Their pole-residue forms, if the caller has them already.
+
+    Returns
+    -------
+    ndarray
+        ``H[v, k, i, j]``: output ``i`` per unit road input ``j`` at ``omega[k]``.
+    """
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
     if forms is None:
-        forms = _FORMS.setdefault(model, {})
-    if len(forms) >= _FORMS_PER_MODEL:  # a few channel selections per model, oldest out
-        forms.pop(next(iter(forms)))
-    forms[labels] = form
-    return form
+        forms = pole_residue_form(stack.first_order())
+    V, p, N = forms.right.shape
+    m = forms.left.shape[2]
+    residues = (forms.right[:, :, :, None] * forms.left[:, None, :, :]).transpose(0, 2, 1, 3)
+    poles = 1.0 / (1j * omega[None, :, None] - forms.eigenvalues[:, None, :])  # (V, K, N)
+    H = (poles @ residues.reshape(V, N, p * m)).reshape(V, -1, p, m)
+    H += forms.D[:, None]
+    if np.any(forms.E):
+        H += 1j * omega[None, :, None, None] * forms.E[:, None]
+    untrusted = np.flatnonzero(~forms.trusted)
+    if untrusted.size:
+        H[untrusted] = _direct_response(stack, untrusted, omega)
+    return H
+
+
+def _direct_response(
+    stack: LinearStack, variants: NDArray[np.intp], omega: NDArray[np.float64]
+) -> NDArray[np.complex128]:
+    """Return the responses of some variants by the solve ``(K - w^2 M + jw C) Q = Kr + jw Cr``.
+
+    ``y = (Dq + jw Dv + (jw)^2 Da) Q + Er + jw Erd``, ``(U, K, p, m)`` for ``U`` variants.
+    """
+    jw = 1j * omega[None, :, None, None]
+    M, C, K = (a[variants][:, None] for a in (stack.M, stack.C, stack.K))
+    Kr, Cr = (a[variants][:, None] for a in (stack.Kr, stack.Cr))
+    Q = np.linalg.solve(K + jw * C + jw**2 * M, Kr + jw * Cr)  # (U, K, n, m)
+    # one product over all frequencies: [Dq Dv Da] (p, 3n) @ [Q; jw Q; (jw)^2 Q] (3n, m)
+    stacked = np.concatenate([Q, jw * Q, jw**2 * Q], axis=2)  # (U, K, 3n, m)
+    rows = np.concatenate([stack.Dq, stack.Dv, stack.Da], axis=2)[variants][:, None]
+    H = rows @ stacked
+    Er, Erd = stack.Er[variants][:, None], stack.Erd[variants][:, None]
+    if np.any(Er) or np.any(Erd):
+        H = H + (Er + jw * Erd)
+    return H
 
 
 def frequency_response(
@@ -175,9 +214,9 @@ def frequency_response(
     """Return the response of each output to each road input at the angular frequencies ``omega``.
 
     Evaluated in pole-residue form from one eigendecomposition of the state matrix,
-    ``H(jw) = sum_k R_k / (jw - lambda_k) + Dy + jw Ey`` (a few products per
+    ``H(jw) = sum_k R_k / (jw - lambda_k) + D + jw E`` (a few products per
     frequency), or, when the eigenvectors are ill-conditioned (near-repeated,
-    defective modes), by the batched second-order solve of the module notes.
+    defective modes), by the second-order solve of the module notes.
 
     Parameters
     ----------
@@ -193,46 +232,9 @@ def frequency_response(
     FrequencyResponse
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    form = pole_residue_form(model, outputs)
-    if form.trusted:
-        residues = form.right[:, :, None] * form.left[None, :, :]  # (p, 2n, m)
-        p, order, m = residues.shape
-        poles = 1.0 / (1j * omega[:, None] - form.eigenvalues[None, :])  # (K, 2n)
-        H = (poles @ residues.transpose(1, 0, 2).reshape(order, p * m)).reshape(-1, p, m)
-        H += form.Dy
-        if np.any(form.Ey):
-            H += 1j * omega[:, None, None] * form.Ey
-        return FrequencyResponse(omega, H, form.outputs, model.inputs, form.units)
-    return _second_order_response(model, omega, tuple(model.channel(o) for o in form.outputs))
-
-
-def _second_order_response(
-    model: LinearModel, omega: NDArray[np.float64], chosen: Sequence
-) -> FrequencyResponse:
-    """Return the response by the batched solve ``(K - w^2 M + jw C) Q = Kr + jw Cr``."""
-    jw = 1j * omega[:, None, None]
-    Z = model.K + jw * model.C + jw**2 * model.M  # (K, n, n)
-    Q = np.linalg.solve(Z, model.Kr + jw * model.Cr)  # (K, n, m)
-    rows = {
-        name: np.array([getattr(ch, name) for ch in chosen]).reshape(len(chosen), -1)
-        for name in ("displacement", "velocity", "acceleration", "road", "road_rate")
-    }
-    # y = (Dq + jw Dv + (jw)^2 Da) Q + Er + jw Erd: one plain product over all frequencies,
-    # [Dq Dv Da] (p, 3n) @ [Q; jw Q; (jw)^2 Q] (3n, K m)
-    K, n, m = Q.shape
-    stacked = np.concatenate([Q, jw * Q, jw**2 * Q], axis=1)  # (K, 3n, m)
-    D = np.hstack([rows["displacement"], rows["velocity"], rows["acceleration"]])
-    H = (D @ stacked.transpose(1, 0, 2).reshape(3 * n, K * m)).reshape(-1, K, m)
-    H = H.transpose(1, 0, 2)
-    if np.any(rows["road"]) or np.any(rows["road_rate"]):
-        H = H + (rows["road"] + jw * rows["road_rate"])
-    return FrequencyResponse(
-        omega,
-        H,
-        tuple(ch.label for ch in chosen),
-        model.inputs,
-        tuple(ch.unit for ch in chosen),
-    )
+    stack = LinearStack.from_models([model], outputs)
+    H = stack_response(stack, omega)[0]
+    return FrequencyResponse(omega, H, stack.outputs, stack.inputs, stack.output_units)
 
 
 def harmonic_steady_state(
@@ -298,9 +300,6 @@ def road_frequency_response(
     FrequencyResponse
         With one input, ``"road"``: ``H`` has shape ``(K, p, 1)``.
     """
-    from .._errors import ParameterError
-    from ..roads._wheel_inputs import input_lags
-
     if not (np.isfinite(speed) and speed > 0):
         raise ParameterError("speed", f"{speed:g} m/s must be positive")
     response = frequency_response(model, omega, outputs)
@@ -385,13 +384,13 @@ def frequency_response_batch(
 ) -> NDArray[np.complex128]:
     """Return the frequency responses of many variants of one model structure at once.
 
-    Pole-residue form from one batched eigendecomposition of the stacked state
-    matrices (see :func:`frequency_response`).
+    The evaluation of :func:`frequency_response`, batched: pole-residue forms from one
+    batched eigendecomposition, and the direct solve for ill-conditioned variants.
 
     Parameters
     ----------
     models
-        Models with the same coordinates, inputs and channels.
+        Models with the same coordinates and inputs.
     omega
         Angular frequencies [rad/s], ``(K,)``.
     outputs
@@ -402,23 +401,4 @@ def frequency_response_batch(
     ndarray
         ``H[v, k, i, j]``, shape ``(n_models, K, p, m)``.
     """
-    from .._errors import ModelError
-
-    if not models:
-        raise ModelError("the batch is empty")
-    first = models[0]
-    labels = first.channel_labels if outputs is None else tuple(outputs)
-    for model in models[1:]:
-        if model.coordinates != first.coordinates or model.inputs != first.inputs:
-            raise ModelError("every model of a batch needs the same coordinates and inputs")
-    omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    stacked = stack_displacement_input_forms(models, labels)
-    eigenvalues, vectors = np.linalg.eig(stacked["A"])  # (V, 2n), (V, 2n, 2n)
-    left = np.linalg.solve(vectors, stacked["B"].astype(complex))  # (V, 2n, m)
-    right = stacked["Cy"] @ vectors  # (V, p, 2n)
-    poles = 1.0 / (1j * omega[None, :, None] - eigenvalues[:, None, :])  # (V, K, 2n)
-    H = np.einsum("vkr,vpr,vrm->vkpm", poles, right, left, optimize=True)
-    H += stacked["Dy"][:, None]
-    if np.any(stacked["Ey"]):
-        H += 1j * omega[None, :, None, None] * stacked["Ey"][:, None]
-    return H
+    return stack_response(LinearStack.from_models(models, outputs), omega)

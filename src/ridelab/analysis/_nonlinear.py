@@ -50,6 +50,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError, ParameterError
 from ..models._linear import LinearModel
+from ..models._stack import GRAVITY, LinearStack
 from ._simulate import SimulationResult, _uniform_step, check_time_step
 
 __all__ = [
@@ -64,9 +65,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-
-#: Standard gravity [m/s^2] (ISO 80000-3).
-GRAVITY = 9.80665
 
 
 def _positive(name: str, value: float) -> float:
@@ -216,19 +214,6 @@ class ProgressiveSpring:
 Nonlinearity = TireLiftOff | BumpStop | AsymmetricDamper | PiecewiseDamper | ProgressiveSpring
 
 
-def gravity_loads(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
-    """Return the generalised gravity forces [N, N·m] on the coordinates, ``(n_dof,)``.
-
-    Gravity acts on every :class:`~ridelab.Inertia` of kind ``"mass"`` along its
-    velocity map (its vertical motion), downwards.
-    """
-    f_gravity = np.zeros(model.n_dof)
-    for inertia in model.inertias:
-        if inertia.kind == "mass":
-            f_gravity -= gravity * inertia.value * inertia.velocity_map
-    return f_gravity
-
-
 def static_forces(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
     """Return each element's static force [N] under gravity (compression positive).
 
@@ -241,11 +226,8 @@ def static_forces(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
     ndarray
         ``(n_elements,)``, in the order of ``model.elements``.
     """
-    f_gravity = gravity_loads(model, gravity)
-    try:
-        q_static = np.linalg.solve(model.K, f_gravity)
-    except np.linalg.LinAlgError:
-        raise ModelError("static loads need a stiffness matrix without rigid-body modes") from None
+    stack = LinearStack.from_models([model], outputs=(), gravity=gravity)
+    q_static = stack.static_coordinates()[0]
     return np.array([e.stiffness * (e.coordinate_map @ q_static) for e in model.elements])
 
 

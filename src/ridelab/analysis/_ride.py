@@ -16,22 +16,13 @@ over all tyres and ``L``, ``R`` over the left (``y > 0``) and right (``y < 0``) 
 
 exactly, without the ``(m, m)`` matrix at each frequency.
 
-RMS values are the square roots of ``integral S_y df`` over the road band
-``[n_min V, n_max V]``, by composite Gauss-Legendre quadrature in ``u = ln f``
-(:func:`quadrature_grid`). In ``u`` a damped pole ``lambda = -zeta wn + j wd``
-of the response lies at ``ln(wn / 2 pi) + j arcsin(zeta)``: a distance ``~zeta``
-from the real axis, the width of its resonance peak. Panel edges at
-``0, +-delta, +-3 delta, +-9 delta, ...`` around each pole (``delta = arcsin(zeta)``)
-keep it outside the Bernstein ellipse of parameter ``2 + sqrt(3) = 3.7`` of every
-panel, so that 6 points per panel converge like ``3.7^(-12) ~ 1e-7`` however light
-the damping (Trefethen, *Approximation Theory and Approximation Practice*, Ch. 19).
-Poles farther from the axis than the widest panel (the ISO 2631-1 weightings')
-need no grading; the smooth remainder (road spectrum, weighting, coherence) is
-resolved by that widest panel, and the wheelbase-delay factor
-``exp(-jw (tau_j - tau_k))`` by a largest phase change per panel. About 200
-points give a half car's figures to ~1e-8 (tested against dense grids to 1e-6
-over random vehicles); the 1236-point trapezoidal grid used before reached
-3e-6, and 2e-4 on a lightly damped quarter car.
+RMS values are the square roots of ``integral S_y df`` over the road band, by the
+quadrature of :mod:`ridelab.analysis._quadrature`, one grid per variant placed by its
+own poles. Every ride metric, of one model or of a batch of variants, comes from
+:func:`ride_moments`: the pole-residue forms of the variants and one compiled pass that
+accumulates the integrals (nothing of the size of a grid times the outputs is kept), and,
+for a variant whose eigenvectors are ill-conditioned, the same integrals of the
+direct-solve frequency response (:func:`ridelab.analysis._frequency.stack_response`).
 """
 
 from __future__ import annotations
@@ -40,117 +31,46 @@ import math
 import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError, ParameterError
 from ..models._linear import LinearModel
+from ..models._stack import LinearStack
+from ..models._templates import body_point_channels
 from ..roads._random import isotropic_coherence
-from ..roads._wheel_inputs import input_lags
+from ..roads._wheel_inputs import road_function, wheel_inputs
+from ..standards.iso_2631_1 import (
+    comfort_reaction,
+    weighted_acceleration,
+    weighting_poles,
+    weighting_squared,
+)
 from ..standards.iso_8608 import RoughnessSpectrum
 from ._discrete import blas_one_thread
-from ._frequency import PoleResidueForm, _second_order_response, pole_residue_form
+from ._frequency import PoleResidueForm, _direct_response, pole_residue_form, stack_response
+from ._nonlinear import simulate_nonlinear
+from ._quadrature import UNDAMPED_RATIO, quadrature_grid, quadrature_grids
+from ._simulate import simulate, time_grid
 
 __all__ = [
+    "TRACKS",
     "RideMetrics",
+    "RideMetricsBatch",
     "RoadResponse",
-    "quadrature_grid",
     "ride_metrics",
     "ride_metrics_time_domain",
+    "ride_moments",
     "road_response",
 ]
 
 FloatArray = NDArray[np.float64]
 
-#: Gauss-Legendre points per panel of :func:`quadrature_grid`.
-GAUSS_POINTS = 6
-#: Ratio of successive panel widths away from a pole [-]: 3 keeps the pole outside the
-#: Bernstein ellipse of parameter ``2 + sqrt(3) = 3.7`` of every panel.
-GRADING = 3.0
-#: Widest panel in ``ln f`` [-], for the smooth parts of the integrand.
-MAX_PANEL_LOG = 0.5
-#: Largest change of a delay phase ``2 pi f (tau_j - tau_k)`` over one panel [rad].
-MAX_PANEL_PHASE = 1.5 * np.pi
-#: Damping ratio [-] below which a mode counts as undamped: its variance on a random
-#: road is infinite, and the grading stops at this distance from the real axis.
-UNDAMPED_RATIO = 1e-9
 #: Relations of the left and right tracks that :func:`road_response` accepts.
 TRACKS = ("identical", "independent", "correlated")
-
-_GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(GAUSS_POINTS)
-#: Grading offsets in units of a pole's offset, ``0, +-1, +-GRADING, +-GRADING^2, ...``, far
-#: enough for a damping ratio of UNDAMPED_RATIO over any band (``GRADING^40 > 1e19``).
-_LEVELS = 40
-_STEPS = GRADING ** np.arange(_LEVELS)
-_GRADED_STEPS = np.concatenate([[0.0], np.stack([_STEPS, -_STEPS], axis=1).ravel()])
-_LOG_GRADING = float(np.log(GRADING))
-
-
-def quadrature_grid(
-    poles: ArrayLike, low: float, high: float, lag: float = 0.0
-) -> tuple[FloatArray, FloatArray]:
-    """Return the nodes [Hz] and weights [Hz] of a quadrature over ``[low, high]`` (module notes).
-
-    ``sum(weights * g(nodes))`` approximates ``integral g(f) df`` for a ``g`` that is a
-    smooth function of ``ln f`` times rational functions with poles at ``poles`` and
-    factors ``exp(-j 2 pi f t)`` with ``|t| <= lag``.
-
-    Parameters
-    ----------
-    poles
-        Poles of the integrand in the ``s`` plane [rad/s] (the model's eigenvalues,
-        a weighting's poles); those with ``Im <= 0`` are ignored (the integrand is
-        real, so they mirror the others), as are zeros.
-    low, high
-        Band [Hz], ``0 < low < high``.
-    lag
-        Largest delay difference [s] in the integrand, ``>= 0``.
-
-    Returns
-    -------
-    nodes, weights
-        ``(K,)`` each, nodes ascending.
-
-    Examples
-    --------
-    >>> f, w = quadrature_grid([-1.0 + 10.0j], 0.1, 10.0)
-    >>> round(float(w @ (1.0 / f)), 12) == round(float(np.log(100.0)), 12)
-    True
-    """
-    u_low, u_high = math.log(low), math.log(high)
-    # a pole's image in u = ln f: centre ln(|lambda| / 2 pi), offset arcsin(zeta); poles
-    # farther off the axis than the widest panel need no grading (rho >= 2 + sqrt 5 there).
-    # A handful of poles: plain Python beats a dozen NumPy calls on tiny arrays.
-    centres, offsets, levels = [], [], 1
-    for pole in np.asarray(poles, dtype=complex).ravel().tolist():
-        magnitude = abs(pole)
-        if pole.imag <= 0:
-            continue
-        offset = max(math.asin(abs(pole.real) / magnitude), UNDAMPED_RATIO)
-        if offset < MAX_PANEL_LOG:
-            centre = math.log(magnitude / (2.0 * math.pi))
-            reach = max(abs(centre - u_low), abs(centre - u_high))
-            levels = max(levels, int(math.log(reach / offset) / _LOG_GRADING) + 2)
-            centres.append(centre)
-            offsets.append(offset)
-    steps = _GRADED_STEPS[: 2 * min(levels, _LEVELS) + 1]
-    graded = (np.array(centres)[:, None] + np.array(offsets)[:, None] * steps).ravel()
-    # points outside the band clip onto its ends, where they leave empty panels
-    edges = np.sort(np.concatenate([[u_low, u_high], np.clip(graded, u_low, u_high)]))
-    width = np.diff(edges)
-    # split each panel into equal parts no wider than the smooth and the delay limits
-    allowed = MAX_PANEL_LOG
-    if lag > 0:
-        allowed = np.minimum(allowed, MAX_PANEL_PHASE / (2.0 * math.pi * lag) / np.exp(edges[1:]))
-    parts = np.ceil(width / allowed).astype(int)
-    sub = np.repeat(width / np.maximum(parts, 1), parts)  # the parts' widths, in order
-    half = 0.5 * sub
-    middle = (u_low - half) + np.cumsum(sub)
-    nodes = np.exp(middle[:, None] + half[:, None] * _GAUSS_NODES).ravel()
-    return nodes, (half[:, None] * _GAUSS_WEIGHTS).ravel() * nodes  # df = f du
 
 
 @dataclass(frozen=True, eq=False)
@@ -215,116 +135,119 @@ def road_response(
         ``"independent"`` or ``"correlated"`` (isotropic coherence).
     frequency_hz
         Frequency grid [Hz]; if omitted, the quadrature grid over the road band
-        (:func:`quadrature_grid`, a few hundred points placed by the modes), whose
-        weights :meth:`RoadResponse.rms` then uses. Pass a dense grid to plot the PSDs.
+        (:func:`~ridelab.analysis._quadrature.quadrature_grid`, a few hundred points placed
+        by the modes), whose weights :meth:`RoadResponse.rms` then uses. Pass a dense grid
+        to plot the PSDs.
 
     Returns
     -------
     RoadResponse
     """
-    f, weights, psd, labels, units = _road_psd(
-        model, spectrum, speed, outputs, tracks, frequency_hz
-    )
-    return RoadResponse(f, psd, labels, units, weights)
+    check_road_scenario(speed, tracks)
+    stack = LinearStack.from_models([model], outputs)
+    forms = pole_residue_form(stack.first_order())
+    tau = stack.input_lags()[0] / speed
+    if frequency_hz is None:
+        low, high = spectrum.n_min * speed, spectrum.n_max * speed
+        check_damped(forms.eigenvalues[0], low, high)
+        f, weights = quadrature_grid(forms.eigenvalues[0], low, high, float(np.ptp(tau)))
+    else:
+        f, weights = np.atleast_1d(np.asarray(frequency_hz, dtype=float)), None
+    n = f / speed
+    groups, gamma = track_mixing(stack.input_positions[:, :, 1], tracks, n[None], spectrum)
+    # the products are small: BLAS threads would only add their start-up, and, spinning on
+    # after it, slow everything that follows on a busy machine (5x on a full car)
+    with blas_one_thread():
+        H = stack_response(stack, 2.0 * np.pi * f, forms)[0]
+        psd = mixed_psd(H, 2.0 * np.pi * f, tau, groups[0], gamma[0])
+    road = spectrum.psd(n) / speed  # temporal PSD at each tyre [m^2/Hz]
+    return RoadResponse(f, road * psd, stack.outputs, stack.output_units, weights)
 
 
-def _road_psd(
-    model: LinearModel,
-    spectrum: RoughnessSpectrum,
-    speed: float,
-    outputs: Sequence[str] | None,
-    tracks: str,
-    frequency_hz: ArrayLike | None,
-    extra_poles: ArrayLike = (),
-) -> tuple[FloatArray, FloatArray | None, FloatArray, tuple[str, ...], tuple[str, ...]]:
-    """Return the grid, its weights (``None`` for a given grid), the PSDs, labels and units.
-
-    ``extra_poles`` [rad/s] are further poles of the integrand (a weighting's) that the
-    quadrature grid is to resolve.
-    """
+def check_road_scenario(speed: float, tracks: str) -> None:
+    """Raise :class:`ParameterError` for a speed that is not positive or an unknown ``tracks``."""
     if not (np.isfinite(speed) and speed > 0):
         raise ParameterError("speed", f"{speed:g} m/s must be positive")
     if tracks not in TRACKS:
         raise ParameterError("tracks", f"{tracks!r}: expected identical, independent or correlated")
-    form = pole_residue_form(model, outputs)
-    tau = input_lags(model) / speed
-    if frequency_hz is None:
-        low, high = spectrum.n_min * speed, spectrum.n_max * speed
-        _check_damped(form.eigenvalues, low, high)
-        poles = np.concatenate([form.eigenvalues, np.asarray(extra_poles, dtype=complex)])
-        f, weights = quadrature_grid(poles, low, high, float(tau.max() - tau.min()))
-    else:
-        f, weights = np.atleast_1d(np.asarray(frequency_hz, dtype=float)), None
-    omega = 2 * np.pi * f
-    n = f / speed
-    road = spectrum.psd(n) / speed  # temporal PSD at each tyre [m^2/Hz]
-    groups = gamma = None
-    if tracks != "identical":
-        y = np.array([position[1] for position in model.input_positions])
-        if np.any(y > 0) and np.any(y < 0):
-            # the delayed sums of the module notes: all tyres, the left ones, the right ones
-            groups = np.stack([np.ones_like(y), y > 0, y < 0], axis=1).astype(float)
-            width = float(y.max() - y.min())
-            gamma = (
-                np.zeros_like(n)
-                if tracks == "independent"
-                else isotropic_coherence(n, width, spectrum.waviness)
-            )
-    # the products are small: BLAS threads would only add their start-up, and, spinning on
-    # after it, slow everything that follows on a busy machine (5x on a full car)
-    with blas_one_thread():
-        sums = _delayed_sums(model, form, omega, tau, groups)  # (g, p, K)
-    psd = np.abs(sums[0]) ** 2
-    if gamma is not None:
-        psd -= 2.0 * (1.0 - gamma) * np.real(sums[1] * np.conj(sums[2]))
-    return f, weights, road * psd, form.outputs, form.units
 
 
-def _check_damped(eigenvalues: NDArray[np.complex128], low: float, high: float) -> None:
+def check_damped(eigenvalues: NDArray[np.complex128], low: float, high: float) -> None:
     """Raise :class:`ModelError` for a mode in ``[low, high]`` [Hz] that is not damped.
 
     Its response to a random road has an infinite variance: no grid gives a finite answer.
     """
-    magnitude = np.abs(eigenvalues)
-    suspect = (eigenvalues.imag > 0) & (-eigenvalues.real <= UNDAMPED_RATIO * magnitude)
+    suspect = _undamped_in_band(eigenvalues[None], low, high)[0]
     for value in eigenvalues[suspect]:
         natural = abs(value) / (2.0 * np.pi)
-        if low <= natural <= high:
-            raise ModelError(
-                f"the mode at {natural:.4g} Hz has damping ratio {-value.real / abs(value):.2g},"
-                f" in the road band {low:.4g}-{high:.4g} Hz: its variance on a random road is"
-                " infinite"
-            )
+        raise ModelError(
+            f"the mode at {natural:.4g} Hz has damping ratio {-value.real / abs(value):.2g},"
+            f" in the road band {low:.4g}-{high:.4g} Hz: its variance on a random road is"
+            " infinite"
+        )
 
 
-def _delayed_sums(
-    model: LinearModel,
-    form: PoleResidueForm,
+def _undamped_in_band(lam: NDArray[np.complex128], low: float, high: float) -> NDArray[np.bool_]:
+    """Mark the eigenvalues ``(V, N)`` of undamped modes in ``[low, high]`` [Hz]."""
+    magnitude = np.abs(lam)
+    natural = magnitude / (2.0 * np.pi)
+    undamped = (lam.imag > 0) & (-lam.real <= UNDAMPED_RATIO * magnitude)
+    return undamped & (natural >= low) & (natural <= high)
+
+
+def track_mixing(
+    y: FloatArray, tracks: str, n: FloatArray, spectrum: RoughnessSpectrum
+) -> tuple[FloatArray, FloatArray]:
+    """Return the tyre groups of the delayed sums and the tracks' coherence (module notes).
+
+    Parameters
+    ----------
+    y
+        ``(V, m)`` lateral position of each road input [m].
+    tracks
+        One of :data:`TRACKS`.
+    n
+        ``(V, K)`` spatial frequencies [cycles/m].
+    spectrum
+        The road's roughness (its waviness shapes the isotropic coherence).
+
+    Returns
+    -------
+    groups, gamma
+        ``(V, G, m)``: ``G = 1`` (every tyre) on one track or identical tracks, else
+        ``G = 3`` (every tyre, the left ones, the right ones); ``(V, K)``: the coherence
+        of the two tracks (1 for identical ones).
+    """
+    V, m = y.shape
+    two_track = tracks != "identical" and bool(np.any(y > 0) and np.any(y < 0))
+    if not two_track:
+        return np.ones((V, 1, m)), np.ones_like(n)
+    groups = np.stack([np.ones_like(y), y > 0, y < 0], axis=1).astype(float)
+    if tracks == "independent":
+        return groups, np.zeros_like(n)
+    width = np.max(y, axis=1) - np.min(y, axis=1)
+    return groups, isotropic_coherence(n, width[:, None], spectrum.waviness)
+
+
+def mixed_psd(
+    H: NDArray[np.complex128],
     omega: FloatArray,
     tau: FloatArray,
-    groups: FloatArray | None,
-) -> NDArray[np.complex128]:
-    """Return ``sum_j H_pj(jw) exp(-jw tau_j) groups[j, g]``, shape ``(g, p, K)``.
+    groups: FloatArray,
+    gamma: FloatArray,
+) -> FloatArray:
+    """Return ``|T|^2 - 2 (1 - gamma) Re(L conj R)`` per unit road PSD, ``(p, K)`` (module notes).
 
-    ``groups`` ``(m, g)`` selects the tyres of each sum; all of them (``g = 1``) if ``None``.
-    In pole-residue form the delays enter before the residues, so that every product is a
-    plain two-dimensional one over ``g K`` rows, whatever the number of inputs.
+    ``H`` ``(K, p, m)`` is the frequency response at ``omega`` ``(K,)`` [rad/s], ``tau``
+    ``(m,)`` [s] the inputs' delays, ``groups`` ``(G, m)`` and ``gamma`` ``(K,)`` as
+    :func:`track_mixing` gives them.
     """
-    K = omega.size
     phasors = np.exp(-1j * np.outer(omega, tau))  # (K, m)
-    if groups is not None:
-        phasors = (groups.T[:, None, :] * phasors[None, :, :]).reshape(-1, tau.size)  # (g K, m)
-    g = phasors.shape[0] // K
-    if form.trusted:
-        jw = 1j * np.tile(omega, g)[:, None]
-        modal = (phasors @ form.left.T) / (jw - form.eigenvalues[None, :])  # (g K, 2n)
-        sums = modal @ form.right.T + phasors @ form.Dy.T
-        if form.Ey.any():
-            sums += jw * (phasors @ form.Ey.T)
-        return sums.reshape(g, K, -1).transpose(0, 2, 1)
-    channels = tuple(model.channel(o) for o in form.outputs)
-    H = _second_order_response(model, omega, channels).H  # (K, p, m)
-    return np.einsum("kpj,gkj->gpk", H, phasors.reshape(g, K, -1))
+    sums = np.einsum("kpj,kj,gj->gpk", H, phasors, groups)  # (G, p, K)
+    psd = np.abs(sums[0]) ** 2
+    if groups.shape[0] == 3:
+        psd -= 2.0 * (1.0 - gamma) * np.real(sums[1] * np.conj(sums[2]))
+    return psd
 
 
 @dataclass(frozen=True)
@@ -374,6 +297,61 @@ class RideMetrics:
         return data
 
 
+@dataclass(frozen=True, eq=False)
+class RideMetricsBatch:
+    """Ride metrics of ``V`` variants at ``S`` speeds, the figures of :class:`~ridelab.RideMetrics`.
+
+    Attributes
+    ----------
+    speeds
+        ``(S,)`` [m/s].
+    corners
+        Corner names, in the order of the last axis of the per-corner arrays.
+    body_acceleration_rms, weighted_acceleration_rms
+        ``(V, S)`` [m/s^2].
+    suspension_travel_rms
+        ``(V, S, c)`` [m].
+    travel_ratio
+        ``(V, S, c)`` [-], when an available travel was given, else None.
+    dynamic_tire_load_ratio_rms
+        ``(V, S, c)`` [-].
+    weighting
+        The ISO 2631-1 weighting.
+    """
+
+    speeds: FloatArray
+    corners: tuple[str, ...]
+    body_acceleration_rms: FloatArray
+    weighted_acceleration_rms: FloatArray
+    suspension_travel_rms: FloatArray
+    travel_ratio: FloatArray | None
+    dynamic_tire_load_ratio_rms: FloatArray
+    weighting: str
+
+    def columns(self) -> dict[str, FloatArray]:
+        """Return every metric as ``(V, S)`` arrays by name (``"suspension_travel_rms.front"``).
+
+        Returns
+        -------
+        dict
+        """
+        data = {
+            "body_acceleration_rms": self.body_acceleration_rms,
+            "weighted_acceleration_rms": self.weighted_acceleration_rms,
+        }
+        per_corner = {
+            "suspension_travel_rms": self.suspension_travel_rms,
+            "travel_ratio": self.travel_ratio,
+            "dynamic_tire_load_ratio_rms": self.dynamic_tire_load_ratio_rms,
+        }
+        for name, values in per_corner.items():
+            if values is None:
+                continue
+            for i, corner in enumerate(self.corners):
+                data[f"{name}.{corner}"] = values[:, :, i]
+        return data
+
+
 def ride_metrics(
     model: LinearModel,
     spectrum: RoughnessSpectrum,
@@ -387,9 +365,11 @@ def ride_metrics(
     """Return ride metrics of a model on a random road, from the frequency domain.
 
     The RMS values are integrals of the output PSDs over the road band by the quadrature of
-    :func:`quadrature_grid` (about 200 points for a half car, relative error ~1e-7 or
-    less). A model's pole-residue form and ride channels are kept between calls (models
-    are frozen), so a second call on the same model, at another speed say, skips them.
+    :func:`~ridelab.analysis._quadrature.quadrature_grid` (about 200 points for a half car,
+    relative error ~1e-7 or less): :func:`ride_moments` on the batch of one. A model's
+    stacked ride channels, pole-residue form and static tyre loads are kept between calls
+    (models are frozen), so a second call on the same model, at another speed say, skips
+    them.
 
     Parameters
     ----------
@@ -416,7 +396,8 @@ def ride_metrics(
     ------
     ModelError
         If a mode in the road band is undamped (damping ratio below
-        :data:`UNDAMPED_RATIO`): its variance on a random road is infinite.
+        :data:`~ridelab.analysis._quadrature.UNDAMPED_RATIO`): its variance on a random
+        road is infinite.
 
     Examples
     --------
@@ -426,44 +407,86 @@ def ride_metrics(
     >>> metrics.comfort
     'fairly uncomfortable'
     """
-    setup = _ride_channels(model, seat, travel)
-    weighting_poles = _weighting_form(weighting)[2]
-    f, weights, psd, _, _ = _road_psd(
-        setup.with_seat, spectrum, speed, setup.outputs, tracks, None, weighting_poles
-    )
-    assert weights is not None  # the quadrature grid: no frequencies were given
-    weighted = float(np.sqrt((psd[0] * _weighting_squared(weighting, f)) @ weights))
-    return _metrics(setup, np.sqrt(psd @ weights), weighted, travel, weighting)
+    check_travel(travel)
+    check_road_scenario(speed, tracks)
+    setup = _ride_setup(model, seat)
+    check_damped(setup.forms.eigenvalues[0], spectrum.n_min * speed, spectrum.n_max * speed)
+    with blas_one_thread():
+        rms, weighted = ride_moments(setup.stack, setup.forms, spectrum, speed, weighting, tracks)
+    return _metrics(setup, rms[0], float(weighted[0]), travel, weighting)
 
 
-@lru_cache(maxsize=32)
-def _weighting_form(name: str) -> tuple[float, NDArray[np.complex128], NDArray[np.complex128]]:
-    """Return the gain, zeros and poles [rad/s] of an ISO 2631-1 weighting's ``W(s)``.
+def check_travel(travel: float | None) -> None:
+    """Raise :class:`ParameterError` for an available travel that is given but not positive."""
+    if travel is not None and not (np.isfinite(travel) and travel > 0):
+        raise ParameterError("travel", f"{travel:g} m must be positive")
 
-    Cached: the weightings are constants, and building their polynomials costs more than
-    the rest of a ride-metrics call.
+
+def ride_moments(
+    stack: LinearStack,
+    forms: PoleResidueForm,
+    spectrum: RoughnessSpectrum,
+    speed: float,
+    weighting: str,
+    tracks: str,
+) -> tuple[FloatArray, FloatArray]:
+    """Return the RMS of each output ``(V, p)`` and the weighted RMS of the first ``(V,)``.
+
+    Each variant on its own quadrature grid (:func:`quadrature_grids`, placed by its poles
+    and the weighting's); the pole-residue integrals in one compiled pass
+    (:func:`_moments`), the direct-solve response for variants whose eigenvectors are
+    ill-conditioned. A variant with an undamped mode in the road band gets ``inf``.
+
+    Parameters
+    ----------
+    stack, forms
+        The variants and their pole-residue forms.
+    spectrum, speed, weighting, tracks
+        The road, the speed [m/s], the ISO 2631-1 weighting of the first output and the
+        left/right relation of the tracks.
+
+    Returns
+    -------
+    rms, weighted
     """
-    from ..standards.iso_2631_1 import weighting as lookup
+    lam = forms.eigenvalues
+    V = lam.shape[0]
+    low, high = spectrum.n_min * speed, spectrum.n_max * speed
+    tau = stack.input_lags() / speed  # (V, m)
+    extra = weighting_poles(weighting)
+    poles = np.concatenate([lam, np.broadcast_to(extra, (V, extra.size))], axis=1)
+    f, weights = quadrature_grids(poles, low, high, np.ptp(tau, axis=1))
+    n = f / speed
+    road = weights * spectrum.psd(n) / speed  # quadrature weight x temporal PSD [m^2]
+    squared = weighting_squared(weighting, f)
+    groups, gamma = track_mixing(stack.input_positions[:, :, 1], tracks, n, spectrum)
+    ms = np.zeros((V, stack.Dq.shape[1]))
+    aw = np.zeros(V)
+    trusted = forms.trusted
+    arrays = (2.0 * np.pi * f, road, squared, gamma, groups, tau, _pair_kinds(lam), trusted)
+    arrays += (lam, forms.left, forms.right, forms.D, forms.E)
+    _moments(*(np.ascontiguousarray(a) for a in arrays), ms, aw)
+    for v in np.flatnonzero(~trusted).tolist():
+        omega = 2.0 * np.pi * f[v]
+        H = _direct_response(stack, np.array([v]), omega)[0]
+        psd = mixed_psd(H, omega, tau[v], groups[v], gamma[v]) * road[v]
+        ms[v], aw[v] = psd.sum(axis=1), psd[0] @ squared[v]
+    rms, weighted = np.sqrt(ms), np.sqrt(aw)
+    undamped = np.any(_undamped_in_band(lam, low, high), axis=1)
+    rms[undamped], weighted[undamped] = np.inf, np.inf
+    return rms, weighted
 
-    num, den = lookup(name).analog()
-    num = np.trim_zeros(num, "f")
-    zeros, poles = np.roots(num).astype(complex), np.roots(den).astype(complex)
-    zeros.setflags(write=False)
-    poles.setflags(write=False)
-    return float(num[0] / den[0]), zeros, poles
 
+def _pair_kinds(lam: NDArray[np.complex128]) -> NDArray[np.int8]:
+    """Mark complex-conjugate eigenvalue pairs: 1 the first, -1 its partner, 0 the others.
 
-def _weighting_squared(name: str, frequency_hz: FloatArray) -> FloatArray:
-    """Return ``|W(j 2 pi f)|^2`` of a weighting, from its zeros and poles.
-
-    ``|jw - z|^2 = Re(z)^2 + (w - Im z)^2`` is real arithmetic: no complex Horner steps,
-    which would cost more than all of the quadrature.
+    dgeev returns a complex pair as adjacent exact conjugates, the one with Im > 0 first.
     """
-    gain, zeros, poles = _weighting_form(name)
-    omega = 2.0 * np.pi * frequency_hz[None, :]  # factors on the first axis: fast products
-    top = np.prod((omega - zeros.imag[:, None]) ** 2 + zeros.real[:, None] ** 2, axis=0)
-    bottom = np.prod((omega - poles.imag[:, None]) ** 2 + poles.real[:, None] ** 2, axis=0)
-    return gain**2 * top / bottom
+    first = (lam[:, :-1].imag > 0) & (lam[:, 1:] == np.conj(lam[:, :-1]))
+    kind = np.zeros(lam.shape, dtype=np.int8)
+    kind[:, :-1][first] = 1
+    kind[:, 1:][first] = -1
+    return kind
 
 
 def ride_metrics_time_domain(
@@ -517,17 +540,13 @@ def ride_metrics_time_domain(
     -------
     RideMetrics
     """
-    from ..roads._wheel_inputs import road_function, wheel_inputs
-    from ..standards.iso_2631_1 import weighted_acceleration
-    from ._nonlinear import simulate_nonlinear
-    from ._simulate import simulate, time_grid
-
     if not duration > settle:
         raise ParameterError(
             "duration", f"{duration:g} s must exceed the settling time {settle:g} s"
         )
-    setup = _ride_channels(model, seat, travel)
-    with_seat, outputs = setup.with_seat, list(setup.outputs)
+    check_travel(travel)
+    setup = _ride_setup(model, seat)
+    with_seat, outputs = setup.with_seat, list(setup.stack.outputs)
     t = time_grid(duration, dt)
     if nonlinearities:
         road_at = road_function(with_seat, road, speed, t_start=0.0, t_end=float(t[-1]))
@@ -545,15 +564,18 @@ def ride_metrics_time_domain(
 
 @dataclass(frozen=True, eq=False)
 class _RideSetup:
-    """What the ride metrics of one model and seat need besides the responses.
+    """What the ride metrics of one model and seat need besides the road.
 
     Attributes
     ----------
     with_seat
         The model with its seat channels (the model itself without a seat).
-    outputs
-        The ride outputs: the seat (or centre-of-mass) acceleration, then each corner's
-        suspension deflection, then each corner's tyre force.
+    stack
+        That model, stacked (a batch of one) on the ride outputs:
+        the seat (or centre-of-mass) acceleration, then each corner's suspension
+        deflection, then each corner's tyre force.
+    forms
+        Its pole-residue form.
     corners
         Corner names, in input order.
     static_tire_loads
@@ -561,7 +583,8 @@ class _RideSetup:
     """
 
     with_seat: LinearModel
-    outputs: tuple[str, ...]
+    stack: LinearStack
+    forms: PoleResidueForm
     corners: tuple[str, ...]
     static_tire_loads: FloatArray
 
@@ -579,8 +602,6 @@ def ride_outputs(
     The outputs: the seat (or centre-of-mass) acceleration, then each corner's suspension
     deflection, then each corner's tyre force.
     """
-    from ..models._templates import body_point_channels
-
     if seat is None:
         with_seat, point = model, "body.bounce_acceleration"
     else:
@@ -595,38 +616,23 @@ def ride_outputs(
 
 
 def _ride_setup(model: LinearModel, seat: tuple[float, float] | None) -> _RideSetup:
-    """Return the ride channels and static tyre loads of ``model`` with ``seat``, kept per model.
-
-    Kept because a seat makes a new model each time, which would defeat the pole-residue
-    forms kept for it (:func:`ridelab.analysis._frequency.pole_residue_form`).
-    """
-    from ._nonlinear import static_forces
-
+    """Return the ride setup of ``model`` with ``seat``, kept per model (models are frozen)."""
     key = None if seat is None else tuple(float(v) for v in seat)
     setups = _SETUPS.get(model)
     if setups is not None and key in setups:
         return setups[key]
     with_seat, outputs = ride_outputs(model, seat)
+    stack = LinearStack.from_models([with_seat], outputs)
     corners = tuple(label.removesuffix(".road") for label in model.inputs)
-    statics = dict(zip([e.label for e in model.elements], static_forces(model), strict=True))
-    loads = np.array([statics[with_seat.channel(f"{c}.tire_force").element] for c in corners])
+    loads = stack.static_outputs()[0, 1 + len(corners) :]
     loads.setflags(write=False)
-    setup = _RideSetup(with_seat, outputs, corners, loads)
+    setup = _RideSetup(with_seat, stack, pole_residue_form(stack.first_order()), corners, loads)
     if setups is None:
         setups = _SETUPS.setdefault(model, {})
     if len(setups) >= _SETUPS_PER_MODEL:  # a few seats per model, oldest out
         setups.pop(next(iter(setups)))
     setups[key] = setup
     return setup
-
-
-def _ride_channels(
-    model: LinearModel, seat: tuple[float, float] | None, travel: float | None
-) -> _RideSetup:
-    """Check ``travel`` and return the ride setup of ``model`` with ``seat``."""
-    if travel is not None and not (np.isfinite(travel) and travel > 0):
-        raise ParameterError("travel", f"{travel:g} m must be positive")
-    return _ride_setup(model, seat)
 
 
 def _metrics(
@@ -637,8 +643,6 @@ def _metrics(
     weighting: str,
 ) -> RideMetrics:
     """Return the :class:`RideMetrics` from the RMS values of the setup's outputs."""
-    from ..standards.iso_2631_1 import comfort_reaction
-
     n = len(setup.corners)
     travel_rms = dict(zip(setup.corners, rms[1 : 1 + n].tolist(), strict=True))
     loads = (rms[1 + n :] / setup.static_tire_loads).tolist()
@@ -651,3 +655,172 @@ def _metrics(
         dynamic_tire_load_ratio_rms=dict(zip(setup.corners, loads, strict=True)),
         weighting=weighting,
     )
+
+
+@numba.njit(cache=True, nogil=True, fastmath=True)
+def _moments(
+    omega,
+    road,
+    weighting,
+    gamma,
+    groups,
+    tau,
+    kind,
+    trusted,
+    lam,
+    left,
+    right,
+    D,
+    E,
+    ms,
+    aw,
+):  # pragma: no cover - compiled
+    """Accumulate the quadratures of the output PSDs of every trusted variant, in one pass.
+
+    For variant ``v`` at node ``k`` (``jw = j omega[v, k]``): the phasors
+    ``e_j = exp(-jw tau[v, j])``, for each tyre group ``g`` the delayed sums
+    ``T_gp = sum_r right[p, r] (sum_j left[r, j] e_j G_gj) / (jw - lam_r)
+    + sum_j (D + jw E)[p, j] e_j G_gj``, and the PSD per unit road PSD
+    ``S_p = |T_0p|^2 - 2 (1 - gamma) Re(T_1p conj T_2p)`` (the second term only with
+    three groups). ``ms[v, p] += road S_p`` and ``aw[v] += road weighting S_0``, where
+    ``road`` holds the quadrature weights times the road's PSD and ``weighting`` the
+    weighting's ``|W|^2``. Nothing of size ``(V, K, ...)`` is stored.
+
+    A conjugate pair of eigenvalues (``kind`` 1 for the first, -1 for its partner) has
+    conjugate residue factors, ``left`` and ``right`` of the partner the conjugates of the
+    first's: with ``mu, mu'`` the pair's modal terms,
+    ``right mu + conj(right) mu' = X (u + u') - Y (v - v') + j (X (v + v') + Y (u - u'))``
+    (``right = X + jY``, ``mu = u + jv``) costs half the products of two terms, and
+    ``left . e`` and ``conj(left) . e`` come from the same four real dot products.
+
+    Parameters
+    ----------
+    omega, road, weighting, gamma : (V, K) float64
+    groups : (V, G, m) float64
+    tau : (V, m) float64
+    kind : (V, R) int8
+    trusted : (V,) bool, the variants to accumulate
+    lam : (V, R) complex128
+    left : (V, R, m) complex128
+    right : (V, p, R) complex128
+    D, E : (V, p, m) float64
+    ms : (V, p) float64, accumulated
+    aw : (V,) float64, accumulated
+    """
+    V, K = omega.shape
+    G, m = groups.shape[1], groups.shape[2]
+    R = lam.shape[1]
+    P = right.shape[1]
+    cosines = np.empty(m)
+    sines = np.empty(m)
+    terms = np.empty((R, 4))
+    sums = np.empty((G, P, 2))
+    for v in range(V):
+        if not trusted[v]:
+            continue
+        for k in range(K):
+            weight = road[v, k]
+            if weight == 0.0:
+                continue
+            w = omega[v, k]
+            for g in range(G):
+                for j in range(m):
+                    angle = -w * tau[v, j]
+                    cosines[j] = math.cos(angle) * groups[v, g, j]
+                    sines[j] = math.sin(angle) * groups[v, g, j]
+                for r in range(R):
+                    which = kind[v, r]
+                    if which < 0:
+                        continue
+                    pole = lam[v, r]
+                    a = -pole.real
+                    ac = 0.0
+                    bs = 0.0
+                    as_ = 0.0
+                    bc = 0.0
+                    for j in range(m):
+                        lr, li = left[v, r, j].real, left[v, r, j].imag
+                        ac += lr * cosines[j]
+                        bs += li * sines[j]
+                        as_ += lr * sines[j]
+                        bc += li * cosines[j]
+                    # mu = (left . e) / (jw - lam), the division as conj / |.|^2
+                    b = w - pole.imag
+                    scale = 1.0 / (a * a + b * b)
+                    gr, gi = ac - bs, as_ + bc
+                    u = (gr * a + gi * b) * scale
+                    vv = (gi * a - gr * b) * scale
+                    if which == 1:  # the partner: conj(left) . e / (jw - conj(lam))
+                        b2 = w + pole.imag
+                        scale2 = 1.0 / (a * a + b2 * b2)
+                        hr, hi = ac + bs, as_ - bc
+                        u2 = (hr * a + hi * b2) * scale2
+                        v2 = (hi * a - hr * b2) * scale2
+                        terms[r, 0] = u + u2
+                        terms[r, 1] = vv - v2
+                        terms[r, 2] = vv + v2
+                        terms[r, 3] = u - u2
+                    else:
+                        terms[r, 0] = u
+                        terms[r, 1] = vv
+                        terms[r, 2] = vv
+                        terms[r, 3] = u
+                for p in range(P):
+                    re = 0.0
+                    im = 0.0
+                    for r in range(R):
+                        if kind[v, r] < 0:
+                            continue
+                        X, Y = right[v, p, r].real, right[v, p, r].imag
+                        re += X * terms[r, 0] - Y * terms[r, 1]
+                        im += X * terms[r, 2] + Y * terms[r, 3]
+                    for j in range(m):
+                        # (D + jw E) e_j
+                        d, e = D[v, p, j], w * E[v, p, j]
+                        re += d * cosines[j] - e * sines[j]
+                        im += d * sines[j] + e * cosines[j]
+                    sums[g, p, 0] = re
+                    sums[g, p, 1] = im
+            for p in range(P):
+                value = sums[0, p, 0] ** 2 + sums[0, p, 1] ** 2
+                if G == 3:
+                    cross = sums[1, p, 0] * sums[2, p, 0] + sums[1, p, 1] * sums[2, p, 1]
+                    value -= 2.0 * (1.0 - gamma[v, k]) * cross
+                ms[v, p] += weight * value
+                if p == 0:
+                    aw[v] += weight * weighting[v, k] * value
+
+
+def modal_metrics(forms: PoleResidueForm, n_modes: int) -> dict[str, FloatArray]:
+    """Return the natural frequencies [Hz] and damping ratios [-] of each variant's modes.
+
+    The oscillatory modes (eigenvalue pairs, the one with positive imaginary part) are
+    numbered by ascending natural frequency, ``mode1`` the lowest; a variant with fewer
+    oscillatory modes (some overdamped) has NaN in the columns it lacks.
+
+    Parameters
+    ----------
+    forms
+        The variants' pole-residue forms.
+    n_modes
+        Number of columns of each kind (the number of coordinates).
+
+    Returns
+    -------
+    dict
+        ``"mode<k>.frequency_hz"`` and ``"mode<k>.damping_ratio"``, each ``(V,)``.
+    """
+    lam = forms.eigenvalues
+    magnitude = np.abs(lam)
+    oscillatory = lam.imag > 0
+    natural = np.where(oscillatory, magnitude / (2.0 * np.pi), np.inf)
+    order = np.argsort(natural, axis=1)[:, :n_modes]
+    natural = np.take_along_axis(natural, order, axis=1)
+    zeta = np.take_along_axis(-lam.real / np.where(magnitude > 0, magnitude, 1.0), order, axis=1)
+    missing = ~np.isfinite(natural)
+    natural[missing], zeta[missing] = np.nan, np.nan
+    data = {}
+    for k in range(n_modes):
+        data[f"mode{k + 1}.frequency_hz"] = natural[:, k]
+        data[f"mode{k + 1}.damping_ratio"] = zeta[:, k]
+    return data

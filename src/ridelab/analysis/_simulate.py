@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError, ParameterError
 from ..models._linear import LinearModel
+from ..models._stack import FirstOrderForm, LinearStack
 from ._discrete import (
     DisplacementInputSystem,
     Recurrence,
@@ -34,7 +35,6 @@ from ._discrete import (
     displacement_input_form,
     foh_matrices,
     recurrence_form,
-    stack_displacement_input_forms,
 )
 from ._kernels import LANES, batch_kernel, dense_recurrence, modal_recurrence
 
@@ -50,6 +50,7 @@ __all__ = [
     "mode_initial_state",
     "simulate",
     "simulate_batch",
+    "simulate_stack",
     "time_grid",
 ]
 
@@ -165,12 +166,12 @@ def fastest_bound(M: FloatArray, C: FloatArray, K: FloatArray) -> FloatArray:
     return np.maximum(np.sqrt(np.maximum(largest(K), 0.0)), largest(C))
 
 
-def _check_batch_time_step(stacked: dict[str, FloatArray], dt: float) -> None:
+def _check_batch_time_step(stack: LinearStack, form: FirstOrderForm, dt: float) -> None:
     """Check ``dt`` against every model's fastest mode: by the bound, exactly if that fails."""
-    bound = float(np.max(fastest_bound(stacked["M"], stacked["C"], stacked["K"])))
+    bound = float(np.max(fastest_bound(stack.M, stack.C, stack.K)))
     if dt * SAMPLES_PER_PERIOD * bound > 2.0 * np.pi:
         # the bound may be loose: the exact spectrum decides, and names the mode
-        _check_omega(float(np.max(np.abs(np.linalg.eigvals(stacked["A"])))), dt)
+        _check_omega(float(np.max(np.abs(np.linalg.eigvals(form.A)))), dt)
 
 
 @dataclass(frozen=True, eq=False)
@@ -311,25 +312,33 @@ def _prepare(
     road: RoadInput | None,
     outputs: Sequence[str] | None,
 ) -> _Prepared:
-    time = np.asarray(time, dtype=float)
-    dt = _uniform_step(time)
+    time, dt, elevation, rate = _road_arrays(model.inputs, time, road)
     system = displacement_input_form(model, outputs)
     # one eigendecomposition serves the time-step check and the modal recurrence
     eigenvalues, eigenvectors = np.linalg.eig(system.A)
     _check_omega(float(np.max(np.abs(eigenvalues))), dt)
-    N, m = time.size, model.n_inputs
+    return _Prepared(system, time, dt, elevation, rate, eigenvalues, eigenvectors)
+
+
+def _road_arrays(
+    inputs: tuple[str, ...], time: ArrayLike, road: RoadInput | None
+) -> tuple[FloatArray, float, FloatArray, FloatArray]:
+    """Return the time grid, its step, and ``r`` and ``r'`` at the tyres ``(m, N)``, checked.
+
+    The road's own arrays, or read-only zeros without a road.
+    """
+    time = np.asarray(time, dtype=float)
+    dt = _uniform_step(time)
     if road is None:
-        elevation = np.zeros((m, N))
+        elevation = np.zeros((len(inputs), time.size))
         # read-only like a road's arrays: the compiled kernels then need one signature, not two
         elevation.setflags(write=False)
-        rate = elevation
-    else:
-        if road.inputs != model.inputs:
-            raise ModelError(f"road inputs {road.inputs} do not match the model's {model.inputs}")
-        if road.time.shape != time.shape or np.max(np.abs(road.time - time)) > 1e-9 * dt:
-            raise ModelError("the road input is sampled at other times than the simulation")
-        elevation, rate = road.elevation, road.rate
-    return _Prepared(system, time, dt, elevation, rate, eigenvalues, eigenvectors)
+        return time, dt, elevation, elevation
+    if road.inputs != inputs:
+        raise ModelError(f"road inputs {road.inputs} do not match the model's {inputs}")
+    if road.time.shape != time.shape or np.max(np.abs(road.time - time)) > 1e-9 * dt:
+        raise ModelError("the road input is sampled at other times than the simulation")
+    return time, dt, road.elevation, road.rate
 
 
 def simulate(
@@ -675,28 +684,47 @@ def simulate_batch(
             raise ModelError(
                 "every model of a batch needs the same coordinates, inputs and channels"
             )
-    # the first model checks the time grid, the road and the labels
-    prepared = _prepare(first, time, road, outputs)
-    system, time_array, dt = prepared.system, prepared.time, prepared.dt
-    U, Ud = prepared.elevation, prepared.rate
-    stacked = stack_displacement_input_forms(models, system.outputs)
-    _check_batch_time_step(stacked, dt)
-    Phi_all, F0_all, F1_all = foh_matrices(stacked["A"], stacked["B"], dt)
-    n_var, n, N = len(models), first.n_dof, time_array.size
+    return simulate_stack(LinearStack.from_models(models, outputs), time, road, q0=q0, store=store)
+
+
+def simulate_stack(
+    stack: LinearStack,
+    time: ArrayLike,
+    road: RoadInput | None = None,
+    *,
+    q0: ArrayLike | None = None,
+    store: bool = False,
+) -> BatchResult:
+    """Simulate stacked variants of one model under the same road: :func:`simulate_batch`'s core.
+
+    Parameters
+    ----------
+    stack
+        The variants' linear forms and output rows.
+    time, road, q0, store
+        As :func:`simulate_batch`.
+
+    Returns
+    -------
+    BatchResult
+    """
+    time_array, dt, U, Ud = _road_arrays(stack.inputs, time, road)
+    form = stack.first_order()
+    _check_batch_time_step(stack, form, dt)
+    Phi_all, F0_all, F1_all = foh_matrices(form.A, form.B, dt)
+    n_var, n, N = len(stack), stack.n_dof, time_array.size
     q_init = (
         np.zeros((n_var, n)) if q0 is None else np.broadcast_to(np.asarray(q0, float), (n_var, n))
     )
-    x0 = np.concatenate([q_init, -(stacked["G"] @ U[:, 0])], axis=1)
+    x0 = np.concatenate([q_init, -(form.G @ U[:, 0])], axis=1)
     n_chunks = -(-n_var // LANES)
     Phi = _chunked(Phi_all, n_chunks)
     F0 = _chunked(F0_all, n_chunks)
     F1 = _chunked(F1_all, n_chunks)
-    Cv, c_ptr, c_col = _sparse_rows(stacked["Cy"], n_chunks)
-    Dv, d_ptr, d_col = _sparse_rows(
-        np.concatenate([stacked["Dy"], stacked["Ey"]], axis=2), n_chunks
-    )
+    Cv, c_ptr, c_col = _sparse_rows(form.C, n_chunks)
+    Dv, d_ptr, d_col = _sparse_rows(np.concatenate([form.D, form.E], axis=2), n_chunks)
     X0 = _chunked(x0, n_chunks)
-    p = len(system.outputs)
+    p = len(stack.outputs)
     sumsq = np.empty((n_chunks, p, LANES))
     peak = np.empty((n_chunks, p, LANES))
     Y = np.empty((n_chunks, p, N, LANES)) if store else np.empty((1, 1, 1, LANES))
@@ -713,8 +741,8 @@ def simulate_batch(
         peak=unchunk(peak),
         outputs=stored,
         time=time_array,
-        channels=system.outputs,
-        units=system.units,
+        channels=stack.outputs,
+        units=stack.output_units,
     )
 
 

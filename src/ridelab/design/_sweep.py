@@ -41,6 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._errors import ParameterError, RidelabError
+from ..models._stack import LinearStack
 from ._spec import SweepSpec, design_table, feasible, speed_label
 
 __all__ = [
@@ -126,19 +127,15 @@ def evaluate_designs(spec: SweepSpec, values: FloatArray) -> dict[str, FloatArra
     dict
         Column name (:func:`ridelab.design._spec.metric_columns`) to ``(V,)`` values.
     """
-    from ..analysis._ride_batch import (
-        _static_tire_loads,
-        evaluate_ride,
-        modal_metrics,
-        pole_residue_batch,
-    )
+    from ..analysis._frequency import pole_residue_form
+    from ..analysis._ride import modal_metrics
+    from ..analysis._ride_batch import evaluate_ride
 
     values = np.atleast_2d(np.asarray(values, dtype=float))
     family = _family(spec)
-    stacked = family.stack(values)
-    forms = pole_residue_batch(stacked)
+    stack = family.stack(values)
+    forms = pole_residue_form(stack.first_order())
     columns: dict[str, FloatArray] = {}
-    models: list[Any] | None = None
     static: FloatArray | None = None
     for scenario in spec.scenarios:
         if scenario.kind == "random":
@@ -150,7 +147,7 @@ def evaluate_designs(spec: SweepSpec, values: FloatArray) -> dict[str, FloatArra
                 travel=spec.travel,
                 weighting=spec.weighting,
                 tracks=scenario.road.tracks,
-                stacked=stacked,
+                stack=stack,
                 forms=forms,
             )
             metrics = batch.columns()
@@ -158,95 +155,42 @@ def evaluate_designs(spec: SweepSpec, values: FloatArray) -> dict[str, FloatArra
                 for name, data in metrics.items():
                     columns[f"{scenario.name}/{speed_label(speed)}/{name}"] = data[:, s]
         else:
-            if models is None:  # the designs' models, once for every profile and speed
-                models = _peak_models(spec, family, stacked, values)
-                static = _static_tire_loads(stacked)
+            if static is None:  # the designs' static tyre loads, once for every profile
+                static = stack.static_outputs()[:, 1 + len(family.corners) :]
             for speed in scenario.speeds:
-                peaks = _peaks(family, stacked, models, static, scenario, speed)
+                peaks = _peaks(family, stack, values, static, scenario, speed)
                 for name, data in peaks.items():
                     columns[f"{scenario.name}/{speed_label(speed)}/{name}"] = data
     if "modal" in spec.metrics:
-        for name, data in modal_metrics(forms, len(family.coordinates)).items():
+        for name, data in modal_metrics(forms, family.origin.n_dof).items():
             columns[f"modal/{name}"] = data
     return columns
 
 
-def _peak_models(
-    spec: SweepSpec, family: Any, stacked: dict[str, FloatArray], values: FloatArray
-) -> list[Any]:
-    """Return each design's linear model with the ride outputs, for the time simulations."""
-    from ..analysis._ride import ride_outputs
-    from ..models._linear import make_channel
-    from ..models._templates import build_model
-
-    base = build_model(spec.base)
-    n, m = base.n_dof, base.n_inputs
-    units = [
-        base_ch.unit
-        for base_ch in (ride_outputs(base, spec.seat)[0].channel(o) for o in family.outputs)
-    ]
-    models = []
-    for v in range(values.shape[0]):
-        if family.affine:
-            channels = [
-                make_channel(
-                    label,
-                    unit,
-                    n,
-                    m,
-                    displacement=stacked["Dq"][v, i],
-                    velocity=stacked["Dv"][v, i],
-                    acceleration=stacked["Da"][v, i],
-                    road=stacked["Er"][v, i],
-                    road_rate=stacked["Erd"][v, i],
-                )
-                for i, (label, unit) in enumerate(zip(family.outputs, units, strict=True))
-            ]
-            models.append(
-                type(base)(
-                    name=base.name,
-                    template=base.template,
-                    coordinates=base.coordinates,
-                    coordinate_units=base.coordinate_units,
-                    inputs=base.inputs,
-                    M=stacked["M"][v],
-                    C=stacked["C"][v],
-                    K=stacked["K"][v],
-                    Kr=stacked["Kr"][v],
-                    Cr=stacked["Cr"][v],
-                    channels=tuple(channels),
-                    input_positions=base.input_positions,
-                )
-            )
-        else:
-            models.append(ride_outputs(family.model(values[v]), spec.seat)[0])
-    return models
-
-
 def _peaks(
     family: Any,
-    stacked: dict[str, FloatArray],
-    models: list[Any],
+    stack: LinearStack,
+    values: FloatArray,
     static: FloatArray,
     scenario: Any,
     speed: float,
 ) -> dict[str, FloatArray]:
     """Return the time-domain peaks of a profile scenario at one speed, ``(V,)`` each.
 
-    ``static`` holds each design's static tyre loads ``(V, corners)`` [N].
+    ``stack`` holds the designs ``values`` on the ride channels, ``static`` each design's
+    static tyre loads ``(V, corners)`` [N].
     """
-    from ..analysis._simulate import simulate_batch, time_grid
+    from ..analysis._simulate import simulate_stack, time_grid
     from ..roads._wheel_inputs import wheel_inputs
 
     t = time_grid(scenario.duration, scenario.dt)
-    peak = np.empty((len(models), len(family.outputs)))
+    peak = np.empty((len(stack), len(family.outputs)))
     # designs that put the tyres at different places see different inputs: group them
-    lags = np.round(stacked["lags"], 12)
+    lags = np.round(stack.input_lags(), 12)
     for key in np.unique(lags, axis=0):
         rows = np.flatnonzero(np.all(lags == key, axis=1))
-        road = wheel_inputs(models[rows[0]], scenario.road, speed, t)
-        result = simulate_batch([models[r] for r in rows], t, road, outputs=family.outputs)
-        peak[rows] = result.peak
+        road = wheel_inputs(family.model(values[rows[0]]), scenario.road, speed, t)
+        peak[rows] = simulate_stack(stack.take(rows), t, road).peak
     c = len(family.corners)
     data = {"peak_acceleration": peak[:, 0]}
     for i, corner in enumerate(family.corners):

@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError, did_you_mean
+from ._stack import LinearStack, state_space_matrices
 
 __all__ = [
     "Channel",
@@ -423,34 +424,8 @@ class LinearModel:
             coordinates and ``<coordinate>_velocity``; input labels are the road
             inputs and ``<input>_rate``.
         """
-        n = self.n_dof
-        Minv_K = np.linalg.solve(self.M, self.K)
-        Minv_C = np.linalg.solve(self.M, self.C)
-        Minv_Kr = np.linalg.solve(self.M, self.Kr)
-        Minv_Cr = np.linalg.solve(self.M, self.Cr)
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_C]])
-        B = np.block(
-            [[np.zeros((n, self.n_inputs)), np.zeros((n, self.n_inputs))], [Minv_Kr, Minv_Cr]]
-        )
-        chosen = self.channels if outputs is None else tuple(self.channel(o) for o in outputs)
-        C_rows, D_rows = [], []
-        for ch in chosen:
-            C_rows.append(
-                np.concatenate(
-                    [
-                        ch.displacement - ch.acceleration @ Minv_K,
-                        ch.velocity - ch.acceleration @ Minv_C,
-                    ]
-                )
-            )
-            D_rows.append(
-                np.concatenate(
-                    [ch.road + ch.acceleration @ Minv_Kr, ch.road_rate + ch.acceleration @ Minv_Cr]
-                )
-            )
-        p = len(chosen)
-        C = np.array(C_rows).reshape(p, 2 * n)
-        D = np.array(D_rows).reshape(p, 2 * self.n_inputs)
+        stack = LinearStack.from_models([self], outputs)
+        A, B, C, D = (matrix[0] for matrix in state_space_matrices(stack))
         for matrix in (A, B, C, D):
             matrix.setflags(write=False)
         return StateSpace(
@@ -460,8 +435,8 @@ class LinearModel:
             D=D,
             states=self.coordinates + tuple(f"{q}_velocity" for q in self.coordinates),
             inputs=self.inputs + tuple(f"{r}_rate" for r in self.inputs),
-            outputs=tuple(ch.label for ch in chosen),
-            output_units=tuple(ch.unit for ch in chosen),
+            outputs=stack.outputs,
+            output_units=stack.output_units,
         )
 
 

@@ -410,6 +410,17 @@ class Structure:
         """Every parameter's value [SI] by name."""
         return {q.name: q.value for q in self.quantities()}
 
+    def linear_parameters(self) -> frozenset[str]:
+        """Return the parameters that ``M, C, K, Kr, Cr`` and the channels are affine in.
+
+        Masses, inertias, stiffnesses and damping coefficients enter Lagrange's sums
+        ``sum_e k_e a_e a_e^T`` linearly; a point's coordinates enter the maps ``a_e``, and
+        so quadratically. A parameter used as both is not linear.
+        """
+        geometry = {q.name for b in self.bodies for p in b.points for q in (p.x, p.y) if q}
+        geometry |= {q.name for r in self.inputs for q in (r.x, r.y) if q}
+        return frozenset(self.parameters()) - geometry
+
     def skeleton(self) -> Structure:
         """Return the structure with every value 1: its shape, the key for caching derivations."""
         return replace(self._mapped(lambda q: replace(q, value=1.0)), name="")

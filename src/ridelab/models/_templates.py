@@ -350,6 +350,35 @@ def build_model(vehicle: Vehicle | Structure) -> LinearModel:
     return lower(template_structure(vehicle))
 
 
+#: Vehicle parameter fields that enter the linear form linearly (masses, inertias, rates and
+#: damping coefficients); distances and track widths place the points, and so do not.
+LINEAR_FIELDS = frozenset(
+    {
+        "mass",
+        "pitch_inertia",
+        "roll_inertia",
+        "spring_rate",
+        "damping",
+        "unsprung_mass",
+        "tire_rate",
+        "tire_damping",
+        "anti_roll_rate",
+    }
+)
+
+
+def linear_parameters(base: Vehicle | Structure) -> frozenset[str]:
+    """Return the parameters of a vehicle or model that its linear form is affine in.
+
+    For a vehicle, the fields of :data:`LINEAR_FIELDS` (a tyre damping of 0 included,
+    though its damper is then absent); for a user model,
+    :meth:`~ridelab.Structure.linear_parameters`.
+    """
+    if isinstance(base, Structure):
+        return base.linear_parameters()
+    return frozenset(name for name in base.parameters() if name.split(".", 1)[-1] in LINEAR_FIELDS)
+
+
 def template_structure(vehicle: Vehicle) -> Structure:
     """Return a vehicle's parts: its bodies, points, road inputs and connections.
 

@@ -33,6 +33,7 @@ Annex C.2.3 gives the likely comfort reactions (:data:`COMFORT_REACTIONS`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -53,6 +54,8 @@ __all__ = [
     "weighting",
     "weighting_filter",
     "weighting_magnitude",
+    "weighting_poles",
+    "weighting_squared",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -148,11 +151,62 @@ def weighting(name: str) -> Weighting:
     return WEIGHTINGS[match]
 
 
-def weighting_magnitude(name: str, frequency_hz: ArrayLike) -> FloatArray:
-    """Return ``|W(f)|`` of a weighting at frequencies [Hz] (Annex A formulas)."""
+@lru_cache(maxsize=16)
+def _squared_parts(
+    name: str,
+) -> tuple[tuple[FloatArray, FloatArray], tuple[FloatArray, FloatArray]]:
+    """Return the even and odd parts ``(E, O)`` of the numerator and denominator of ``W(s)``.
+
+    A real polynomial ``c(s)`` on the imaginary axis is ``E(w^2) + j w O(w^2)`` with real
+    polynomials ``E`` and ``O``, so ``|c(jw)|^2 = E^2 + w^2 O^2`` in real arithmetic.
+    Cached: the weightings are constants.
+    """
+
+    def parts(coefficients: FloatArray) -> tuple[FloatArray, FloatArray]:
+        c = np.asarray(coefficients, dtype=float)[::-1]  # lowest power first
+        powers = np.arange(c.size)
+        signs = np.where((powers // 2) % 2 == 0, 1.0, -1.0)  # j^k = (-1)^(k // 2) j^(k % 2)
+        even, odd = (c * signs)[0::2], (c * signs)[1::2]
+        return even[::-1].copy(), (odd[::-1].copy() if odd.size else np.zeros(1))
+
     num, den = weighting(name).analog()
-    s = 2j * np.pi * np.asarray(frequency_hz, dtype=float)
-    return np.abs(np.polyval(num, s) / np.polyval(den, s))
+    return parts(num), parts(den)
+
+
+def weighting_squared(name: str, frequency_hz: ArrayLike) -> FloatArray:
+    """Return ``|W(f)|^2`` of a weighting at frequencies [Hz] (Annex A formulas).
+
+    Evaluated in real arithmetic from the even and odd parts of the numerator and
+    denominator polynomials of ``W(s)`` in ``w^2``.
+
+    Examples
+    --------
+    >>> round(float(weighting_squared("Wk", 8.0)), 4)
+    1.0741
+    """
+    (ne, no), (de, do) = _squared_parts(weighting(name).name)
+    x = (2.0 * np.pi * np.asarray(frequency_hz, dtype=float)) ** 2
+    numerator = np.polyval(ne, x) ** 2 + x * np.polyval(no, x) ** 2
+    return numerator / (np.polyval(de, x) ** 2 + x * np.polyval(do, x) ** 2)
+
+
+def weighting_magnitude(name: str, frequency_hz: ArrayLike) -> FloatArray:
+    """Return ``|W(f)|`` of a weighting at frequencies [Hz] (Annex A formulas).
+
+    Examples
+    --------
+    >>> round(float(weighting_magnitude("Wk", 8.0)), 3)
+    1.036
+    """
+    return np.sqrt(weighting_squared(name, frequency_hz))
+
+
+@lru_cache(maxsize=16)
+def weighting_poles(name: str) -> NDArray[np.complex128]:
+    """Return the poles [rad/s] of a weighting's ``W(s)``, read-only (cached)."""
+    poles = np.roots(weighting(name).analog()[1]).astype(complex)
+    poles.setflags(write=False)
+    return poles
 
 
 def weighting_filter(name: str, fs: float) -> NDArray[np.float64]:

@@ -1,0 +1,338 @@
+"""The linear form of many variants of one model, stacked on a leading axis.
+
+Every numerical path of ridelab (frequency responses, ride metrics, time simulation,
+sweeps) works on a batch of variants of one model structure: the same coordinates,
+road inputs and output channels, different matrices. A single model is the batch of
+one. :class:`LinearStack` holds the second-order form
+
+    M q'' + C q' + K q = Kr r + Cr r',     y = Dq q + Dv q' + Da q'' + Er r + Erd r'
+
+with arrays shaped ``(V, ...)`` (``V`` variants), and :class:`FirstOrderForm` its
+first-order (displacement-input) realisation, with the states ``x = [q, q' - G r]``,
+``G = M^-1 Cr``, that removes the road rate from the state equation:
+
+    x' = A x + B r,          A = [[0, I], [-M^-1 K, -M^-1 C]]
+                             B = [[G], [M^-1 (Kr - C G)]]
+    y  = C x + D r + E r'
+
+Only the outputs keep a feedthrough ``E`` of ``r'`` (accelerations of bodies tied to
+the road through a damper, forces of road-side dampers): a first-order hold of ``r`` is
+then exact for a road that is straight between samples. :func:`state_space_matrices`
+gives the other realisation, with the inputs ``u = [r, r']`` (that of
+:meth:`ridelab.LinearModel.state_space`), from the same products.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .._errors import ModelError
+
+if TYPE_CHECKING:  # the linear model builds its state space from a stack of one
+    from ._linear import LinearModel
+
+__all__ = ["GRAVITY", "FirstOrderForm", "LinearStack", "gravity_loads", "state_space_matrices"]
+
+FloatArray = NDArray[np.float64]
+
+#: Standard acceleration of gravity [m/s^2] (ISO 80000-3).
+GRAVITY = 9.80665
+
+#: The second-order arrays of a stack, in the order of :meth:`LinearStack.arrays`.
+SECOND_ORDER_FIELDS = ("M", "C", "K", "Kr", "Cr", "Dq", "Dv", "Da", "Er", "Erd", "gravity")
+
+
+def gravity_loads(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
+    """Return the generalised gravity forces [N, N·m] on the coordinates, ``(n_dof,)``.
+
+    Gravity acts on every :class:`~ridelab.Inertia` of kind ``"mass"`` along its
+    velocity map (its vertical motion), downwards.
+    """
+    f_gravity = np.zeros(model.n_dof)
+    for inertia in model.inertias:
+        if inertia.kind == "mass":
+            f_gravity -= gravity * inertia.value * inertia.velocity_map
+    return f_gravity
+
+
+def _channel_indices(model: LinearModel, labels: Sequence[str]) -> list[int]:
+    """Return the positions of the channels called ``labels`` in ``model.channels``.
+
+    An unknown label goes to ``model.channel``, which raises with a suggestion.
+    """
+    index = {label: i for i, label in enumerate(model.channel_labels)}
+    return [index[label] if label in index else model.channel(label) for label in labels]
+
+
+@dataclass(frozen=True, eq=False)
+class LinearStack:
+    """The second-order linear forms of ``V`` variants of one model structure.
+
+    Attributes
+    ----------
+    coordinates, inputs
+        Labels of ``q`` (``n``) and of the road inputs ``r`` (``m``).
+    outputs, output_units
+        Labels and SI units of the ``p`` chosen output channels.
+    M, C, K
+        ``(V, n, n)``: mass [kg, kg·m²], damping and stiffness matrices.
+    Kr, Cr
+        ``(V, n, m)``: road stiffness and damping input matrices.
+    Dq, Dv, Da
+        ``(V, p, n)``: output rows on ``q``, ``q'`` and ``q''``.
+    Er, Erd
+        ``(V, p, m)``: output rows on ``r`` and ``r'``.
+    gravity
+        ``(V, n)``: generalised gravity loads [N, N·m] (:func:`gravity_loads`).
+    input_positions
+        ``(V, m, 2)``: ``(x, y)`` [m] of each road input from the centre of mass (x
+        forward, y left); NaN where the model does not say.
+    """
+
+    coordinates: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    output_units: tuple[str, ...]
+    M: FloatArray
+    C: FloatArray
+    K: FloatArray
+    Kr: FloatArray
+    Cr: FloatArray
+    Dq: FloatArray
+    Dv: FloatArray
+    Da: FloatArray
+    Er: FloatArray
+    Erd: FloatArray
+    gravity: FloatArray
+    input_positions: FloatArray
+
+    def __post_init__(self) -> None:
+        V, n, m, p = len(self.M), len(self.coordinates), len(self.inputs), len(self.outputs)
+        shapes = {
+            "M": (V, n, n),
+            "C": (V, n, n),
+            "K": (V, n, n),
+            "Kr": (V, n, m),
+            "Cr": (V, n, m),
+            "Dq": (V, p, n),
+            "Dv": (V, p, n),
+            "Da": (V, p, n),
+            "Er": (V, p, m),
+            "Erd": (V, p, m),
+            "gravity": (V, n),
+            "input_positions": (V, m, 2),
+        }
+        for name, shape in shapes.items():
+            if getattr(self, name).shape != shape:
+                raise ModelError(f"{name}: shape {getattr(self, name).shape}, expected {shape}")
+        if len(self.output_units) != p:
+            raise ModelError("one unit is needed for each output")
+
+    @classmethod
+    def from_models(
+        cls,
+        models: Sequence[LinearModel],
+        outputs: Sequence[str] | None = None,
+        *,
+        gravity: float = GRAVITY,
+    ) -> LinearStack:
+        """Stack models with the same coordinates and road inputs.
+
+        Parameters
+        ----------
+        models
+            One or more models of one structure.
+        outputs
+            Channel labels, every channel of the first model if omitted.
+        gravity
+            Acceleration of gravity [m/s^2] for the gravity loads.
+
+        Returns
+        -------
+        LinearStack
+
+        Raises
+        ------
+        ModelError
+            For an empty batch, models of other structures, or an unknown channel.
+        """
+        if not models:
+            raise ModelError("the batch is empty")
+        first = models[0]
+        for model in models[1:]:
+            if model.coordinates != first.coordinates or model.inputs != first.inputs:
+                raise ModelError("every model of a batch needs the same coordinates and inputs")
+        labels = first.channel_labels if outputs is None else tuple(outputs)
+        chosen = _channel_indices(first, labels)
+        if all(model.channel_labels == first.channel_labels for model in models):
+            flat = np.stack([model.channel_matrix for model in models])[:, chosen]
+        else:  # models with other channels: each its own lookup
+            flat = np.stack(
+                [model.channel_matrix[_channel_indices(model, labels)] for model in models]
+            )
+        n, m = first.n_dof, first.n_inputs
+        edges = np.cumsum([0, n, n, n, m, m])
+        rows = [flat[:, :, edges[i] : edges[i + 1]] for i in range(5)]
+        positions = np.full((len(models), m, 2), np.nan)
+        for v, model in enumerate(models):
+            if model.input_positions:
+                positions[v] = model.input_positions
+        return cls(
+            coordinates=first.coordinates,
+            inputs=first.inputs,
+            outputs=labels,
+            output_units=tuple(first.channels[i].unit for i in chosen),
+            M=np.stack([model.M for model in models]),
+            C=np.stack([model.C for model in models]),
+            K=np.stack([model.K for model in models]),
+            Kr=np.stack([model.Kr for model in models]),
+            Cr=np.stack([model.Cr for model in models]),
+            Dq=rows[0],
+            Dv=rows[1],
+            Da=rows[2],
+            Er=rows[3],
+            Erd=rows[4],
+            gravity=np.stack([gravity_loads(model, gravity) for model in models]),
+            input_positions=positions,
+        )
+
+    def __len__(self) -> int:
+        """Return the number of variants ``V``."""
+        return len(self.M)
+
+    def take(self, indices: ArrayLike) -> LinearStack:
+        """Return the variants at ``indices`` (an integer array or a boolean mask), in order."""
+        index = np.asarray(indices)
+        arrays = {f: getattr(self, f)[index] for f in (*SECOND_ORDER_FIELDS, "input_positions")}
+        return replace(self, **arrays)
+
+    @property
+    def n_dof(self) -> int:
+        """Number of generalised coordinates ``n``."""
+        return len(self.coordinates)
+
+    def input_lags(self) -> FloatArray:
+        """Distance of each road input behind the front-most one [m], ``(V, m)``.
+
+        Raises
+        ------
+        ModelError
+            If the models do not say where their road inputs act.
+        """
+        x = self.input_positions[..., 0]
+        if np.isnan(x).any():
+            raise ModelError("the model does not say where its road inputs act (input_positions)")
+        return x.max(axis=1, keepdims=True) - x
+
+    def static_coordinates(self) -> FloatArray:
+        """Return the static displacements under gravity, ``K q_s = gravity``, ``(V, n)``.
+
+        Raises
+        ------
+        ModelError
+            If a stiffness matrix is singular (a rigid-body mode).
+        """
+        try:
+            return np.linalg.solve(self.K, self.gravity[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            raise ModelError(
+                "static loads need a stiffness matrix without rigid-body modes"
+            ) from None
+
+    def static_outputs(self) -> FloatArray:
+        """Return each output's static value under gravity, road at zero, ``(V, p)``.
+
+        For an element's force channel this is the element's static load.
+        """
+        return np.einsum("vpn,vn->vp", self.Dq, self.static_coordinates())
+
+    def first_order(self) -> FirstOrderForm:
+        """Return the displacement-input realisation (module notes), batch-first.
+
+        Returns
+        -------
+        FirstOrderForm
+        """
+        Minv = np.linalg.inv(self.M)
+        Minv_K, Minv_C = Minv @ self.K, Minv @ self.C
+        G = Minv @ self.Cr
+        H = Minv @ (self.Kr - self.C @ G)
+        return FirstOrderForm(
+            A=_state_matrix(Minv_K, Minv_C),
+            B=np.concatenate([G, H], axis=1),
+            C=np.concatenate([self.Dq - self.Da @ Minv_K, self.Dv - self.Da @ Minv_C], axis=2),
+            D=self.Er + self.Dv @ G + self.Da @ H,
+            E=self.Erd + self.Da @ G,
+            G=G,
+            states=self.coordinates + tuple(f"{q}_velocity" for q in self.coordinates),
+            inputs=self.inputs,
+            outputs=self.outputs,
+            output_units=self.output_units,
+        )
+
+
+def _state_matrix(Minv_K: FloatArray, Minv_C: FloatArray) -> FloatArray:
+    """Return ``A = [[0, I], [-M^-1 K, -M^-1 C]]``, ``(V, 2n, 2n)``."""
+    V, n, _ = Minv_K.shape
+    A = np.zeros((V, 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    A[:, n:, :n] = -Minv_K
+    A[:, n:, n:] = -Minv_C
+    return A
+
+
+@dataclass(frozen=True, eq=False)
+class FirstOrderForm:
+    """``x' = A x + B r``, ``y = C x + D r + E r'`` of ``V`` variants (module notes).
+
+    Attributes
+    ----------
+    A, B
+        ``(V, N, N)`` and ``(V, N, m)``.
+    C, D, E
+        ``(V, p, N)``, ``(V, p, m)``, ``(V, p, m)``: output matrices on ``x``, ``r``
+        and ``r'``.
+    G
+        ``(V, n, m)``: ``M^-1 Cr``, the velocity states' offset, ``q' = x[n:] + G r``.
+    states, inputs, outputs, output_units
+        Labels (and SI units of the outputs).
+    """
+
+    A: FloatArray
+    B: FloatArray
+    C: FloatArray
+    D: FloatArray
+    E: FloatArray
+    G: FloatArray
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    output_units: tuple[str, ...]
+
+    def __len__(self) -> int:
+        """Return the number of variants ``V``."""
+        return len(self.A)
+
+
+def state_space_matrices(
+    stack: LinearStack,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Return ``A, B, C, D`` of the realisation with states ``[q, q']``, inputs ``[r, r']``.
+
+    ``B = [[0, 0], [M^-1 Kr, M^-1 Cr]]`` and ``D = [Er + Da M^-1 Kr, Erd + Da M^-1 Cr]``;
+    ``A`` and ``C`` are those of :meth:`LinearStack.first_order`. Each ``(V, ...)``.
+    """
+    Minv = np.linalg.inv(stack.M)
+    Minv_K, Minv_C = Minv @ stack.K, Minv @ stack.C
+    Minv_Kr, Minv_Cr = Minv @ stack.Kr, Minv @ stack.Cr
+    V, n, m = stack.Kr.shape
+    B = np.zeros((V, 2 * n, 2 * m))
+    B[:, n:, :m], B[:, n:, m:] = Minv_Kr, Minv_Cr
+    C = np.concatenate([stack.Dq - stack.Da @ Minv_K, stack.Dv - stack.Da @ Minv_C], axis=2)
+    D = np.concatenate([stack.Er + stack.Da @ Minv_Kr, stack.Erd + stack.Da @ Minv_Cr], axis=2)
+    return _state_matrix(Minv_K, Minv_C), B, C, D
