@@ -126,7 +126,9 @@ def test_every_frequency_response_path_equals_the_direct_solve(make):
     w = float(OMEGA[60])
     amplitude, phase = ridelab.harmonic_steady_state(model, w, 0.01, w * delays)
     phasor = reference[60] @ np.exp(-1j * w * delays)
-    assert np.max(np.abs(amplitude - 0.01 * np.abs(phasor))) < 1e-9 * np.max(0.01 * np.abs(phasor))
+    expected = 0.01 * phasor
+    got = amplitude * np.exp(1j * phase)
+    assert np.max(np.abs(got - expected)) < 1e-9 * np.max(np.abs(expected))
 
 
 def test_a_well_damped_batch_member_is_unaffected_by_a_defective_one(critical):

@@ -152,42 +152,46 @@ def weighting(name: str) -> Weighting:
 
 
 @lru_cache(maxsize=16)
-def _squared_parts(
-    name: str,
-) -> tuple[tuple[FloatArray, FloatArray], tuple[FloatArray, FloatArray]]:
-    """Return the even and odd parts ``(E, O)`` of the numerator and denominator of ``W(s)``.
+def _squared_parts(name: str) -> FloatArray:
+    """Return the even and odd parts of the numerator and denominator of ``W(s)``, ``(4, D)``.
 
     A real polynomial ``c(s)`` on the imaginary axis is ``E(w^2) + j w O(w^2)`` with real
-    polynomials ``E`` and ``O``, so ``|c(jw)|^2 = E^2 + w^2 O^2`` in real arithmetic.
-    Cached: the weightings are constants.
+    polynomials ``E`` and ``O``, so ``|c(jw)|^2 = E^2 + w^2 O^2`` in real arithmetic. The
+    rows are ``E`` and ``O`` of the numerator, then of the denominator, highest power of
+    ``w^2`` first, padded with leading zeros to one length. Cached: the weightings are
+    constants.
     """
-
-    def parts(coefficients: FloatArray) -> tuple[FloatArray, FloatArray]:
+    rows = []
+    for coefficients in weighting(name).analog():
         c = np.asarray(coefficients, dtype=float)[::-1]  # lowest power first
         powers = np.arange(c.size)
-        signs = np.where((powers // 2) % 2 == 0, 1.0, -1.0)  # j^k = (-1)^(k // 2) j^(k % 2)
-        even, odd = (c * signs)[0::2], (c * signs)[1::2]
-        return even[::-1].copy(), (odd[::-1].copy() if odd.size else np.zeros(1))
-
-    num, den = weighting(name).analog()
-    return parts(num), parts(den)
+        signed = c * np.where((powers // 2) % 2 == 0, 1.0, -1.0)  # j^k = (-1)^(k // 2) j^(k % 2)
+        rows += [signed[0::2][::-1], signed[1::2][::-1]]
+    parts = np.zeros((4, max(row.size for row in rows)))
+    for i, row in enumerate(rows):
+        parts[i, parts.shape[1] - row.size :] = row
+    parts.setflags(write=False)
+    return parts
 
 
 def weighting_squared(name: str, frequency_hz: ArrayLike) -> FloatArray:
     """Return ``|W(f)|^2`` of a weighting at frequencies [Hz] (Annex A formulas).
 
     Evaluated in real arithmetic from the even and odd parts of the numerator and
-    denominator polynomials of ``W(s)`` in ``w^2``.
+    denominator polynomials of ``W(s)`` in ``w^2``, all four by one Horner scheme.
 
     Examples
     --------
     >>> round(float(weighting_squared("Wk", 8.0)), 4)
     1.0741
     """
-    (ne, no), (de, do) = _squared_parts(weighting(name).name)
+    parts = _squared_parts(weighting(name).name)
     x = (2.0 * np.pi * np.asarray(frequency_hz, dtype=float)) ** 2
-    numerator = np.polyval(ne, x) ** 2 + x * np.polyval(no, x) ** 2
-    return numerator / (np.polyval(de, x) ** 2 + x * np.polyval(do, x) ** 2)
+    values = np.zeros((4, *x.shape))
+    column = (slice(None),) + (None,) * x.ndim
+    for coefficient in parts.T:
+        values = values * x + coefficient[column]
+    return (values[0] ** 2 + x * values[1] ** 2) / (values[2] ** 2 + x * values[3] ** 2)
 
 
 def weighting_magnitude(name: str, frequency_hz: ArrayLike) -> FloatArray:
