@@ -29,6 +29,7 @@ from ._files import (
     read_vehicle_file,
 )
 from ._linear import Channel, Element, Inertia, LinearModel, StateSpace, assemble, make_channel
+from ._stack import GRAVITY, FirstOrderForm, LinearStack, gravity_loads
 from ._structure import (
     VERTICAL,
     AntiRollBar,
@@ -41,7 +42,7 @@ from ._structure import (
     Structure,
     lower,
 )
-from ._templates import body_point_channels, build_model, template_structure
+from ._templates import body_point_channels, build_model, linear_parameters, template_structure
 from ._vehicle import (
     TEMPLATES,
     Body,
@@ -55,6 +56,7 @@ from ._vehicle import (
 
 __all__ = [
     "DEFAULT_PRESET",
+    "GRAVITY",
     "PUBLISHED_QUANTITIES",
     "TEMPLATES",
     "VERTICAL",
@@ -65,8 +67,10 @@ __all__ = [
     "Connection",
     "Corner",
     "Element",
+    "FirstOrderForm",
     "Inertia",
     "LinearModel",
+    "LinearStack",
     "Output",
     "Point",
     "Published",
@@ -82,6 +86,8 @@ __all__ = [
     "body_point_channels",
     "build_model",
     "coil_spring_rate",
+    "gravity_loads",
+    "linear_parameters",
     "list_presets",
     "load_model",
     "load_structure",

@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError, did_you_mean
+from ._realisation import state_space
 
 __all__ = [
     "Channel",
@@ -397,6 +398,17 @@ class LinearModel:
                 return channel
         raise ModelError(_unknown("channel", label, self.channel_labels))
 
+    def channel_indices(self, labels: Sequence[str]) -> list[int]:
+        """Return the positions of the channels called ``labels`` in :attr:`channels`.
+
+        Raises
+        ------
+        ModelError
+            For an unknown label; the message suggests the closest labels.
+        """
+        index = {label: i for i, label in enumerate(self.channel_labels)}
+        return [index[label] if label in index else self.channel(label) for label in labels]
+
     def with_channels(self, channels: Iterable[Channel]) -> LinearModel:
         """Return a copy with ``channels`` appended to the output channels.
 
@@ -421,34 +433,10 @@ class LinearModel:
             coordinates and ``<coordinate>_velocity``; input labels are the road
             inputs and ``<input>_rate``.
         """
-        n = self.n_dof
-        Minv_K = np.linalg.solve(self.M, self.K)
-        Minv_C = np.linalg.solve(self.M, self.C)
-        Minv_Kr = np.linalg.solve(self.M, self.Kr)
-        Minv_Cr = np.linalg.solve(self.M, self.Cr)
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_C]])
-        B = np.block(
-            [[np.zeros((n, self.n_inputs)), np.zeros((n, self.n_inputs))], [Minv_Kr, Minv_Cr]]
-        )
-        chosen = self.channels if outputs is None else tuple(self.channel(o) for o in outputs)
-        C_rows, D_rows = [], []
-        for ch in chosen:
-            C_rows.append(
-                np.concatenate(
-                    [
-                        ch.displacement - ch.acceleration @ Minv_K,
-                        ch.velocity - ch.acceleration @ Minv_C,
-                    ]
-                )
-            )
-            D_rows.append(
-                np.concatenate(
-                    [ch.road + ch.acceleration @ Minv_Kr, ch.road_rate + ch.acceleration @ Minv_Cr]
-                )
-            )
-        p = len(chosen)
-        C = np.array(C_rows).reshape(p, 2 * n)
-        D = np.array(D_rows).reshape(p, 2 * self.n_inputs)
+        labels = self.channel_labels if outputs is None else tuple(outputs)
+        rows = channel_rows(self.channel_matrix[self.channel_indices(labels)], self.n_inputs)
+        second_order = (self.M, self.C, self.K, self.Kr, self.Cr, *rows)
+        A, B, C, D = (matrix[0] for matrix in state_space(*(a[None] for a in second_order)))
         for matrix in (A, B, C, D):
             matrix.setflags(write=False)
         return StateSpace(
@@ -458,9 +446,16 @@ class LinearModel:
             D=D,
             states=self.coordinates + tuple(f"{q}_velocity" for q in self.coordinates),
             inputs=self.inputs + tuple(f"{r}_rate" for r in self.inputs),
-            outputs=tuple(ch.label for ch in chosen),
-            output_units=tuple(ch.unit for ch in chosen),
+            outputs=labels,
+            output_units=tuple(self.channels[i].unit for i in self.channel_indices(labels)),
         )
+
+
+def channel_rows(matrix: FloatArray, n_inputs: int) -> tuple[FloatArray, ...]:
+    """Split channel matrices ``(..., p, 3 n + 2 m)`` into ``Dq, Dv, Da`` and ``Er, Erd``."""
+    n = (matrix.shape[-1] - 2 * n_inputs) // 3
+    edges = np.cumsum([0, n, n, n, n_inputs, n_inputs])
+    return tuple(matrix[..., edges[i] : edges[i + 1]] for i in range(5))
 
 
 def _unknown(kind: str, label: str, choices: Sequence[str]) -> str:

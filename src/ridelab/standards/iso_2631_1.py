@@ -33,6 +33,7 @@ Annex C.2.3 gives the likely comfort reactions (:data:`COMFORT_REACTIONS`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -53,6 +54,8 @@ __all__ = [
     "weighting",
     "weighting_filter",
     "weighting_magnitude",
+    "weighting_poles",
+    "weighting_squared",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -148,11 +151,66 @@ def weighting(name: str) -> Weighting:
     return WEIGHTINGS[match]
 
 
+@lru_cache(maxsize=16)
+def _squared_parts(name: str) -> FloatArray:
+    """Return the even and odd parts of the numerator and denominator of ``W(s)``, ``(4, D)``.
+
+    A real polynomial ``c(s)`` on the imaginary axis is ``E(w^2) + j w O(w^2)`` with real
+    polynomials ``E`` and ``O``, so ``|c(jw)|^2 = E^2 + w^2 O^2`` in real arithmetic. The
+    rows are ``E`` and ``O`` of the numerator, then of the denominator, highest power of
+    ``w^2`` first, padded with leading zeros to one length. Cached: the weightings are
+    constants.
+    """
+    rows = []
+    for coefficients in weighting(name).analog():
+        c = np.asarray(coefficients, dtype=float)[::-1]  # lowest power first
+        powers = np.arange(c.size)
+        signed = c * np.where((powers // 2) % 2 == 0, 1.0, -1.0)  # j^k = (-1)^(k // 2) j^(k % 2)
+        rows += [signed[0::2][::-1], signed[1::2][::-1]]
+    parts = np.zeros((4, max(row.size for row in rows)))
+    for i, row in enumerate(rows):
+        parts[i, parts.shape[1] - row.size :] = row
+    parts.setflags(write=False)
+    return parts
+
+
+def weighting_squared(name: str, frequency_hz: ArrayLike) -> FloatArray:
+    """Return ``|W(f)|^2`` of a weighting at frequencies [Hz] (Annex A formulas).
+
+    Evaluated in real arithmetic from the even and odd parts of the numerator and
+    denominator polynomials of ``W(s)`` in ``w^2``, all four by one Horner scheme.
+
+    Examples
+    --------
+    >>> round(float(weighting_squared("Wk", 8.0)), 4)
+    1.0741
+    """
+    parts = _squared_parts(weighting(name).name)
+    x = (2.0 * np.pi * np.asarray(frequency_hz, dtype=float)) ** 2
+    values = np.zeros((4, *x.shape))
+    column = (slice(None),) + (None,) * x.ndim
+    for coefficient in parts.T:
+        values = values * x + coefficient[column]
+    return (values[0] ** 2 + x * values[1] ** 2) / (values[2] ** 2 + x * values[3] ** 2)
+
+
 def weighting_magnitude(name: str, frequency_hz: ArrayLike) -> FloatArray:
-    """Return ``|W(f)|`` of a weighting at frequencies [Hz] (Annex A formulas)."""
-    num, den = weighting(name).analog()
-    s = 2j * np.pi * np.asarray(frequency_hz, dtype=float)
-    return np.abs(np.polyval(num, s) / np.polyval(den, s))
+    """Return ``|W(f)|`` of a weighting at frequencies [Hz] (Annex A formulas).
+
+    Examples
+    --------
+    >>> round(float(weighting_magnitude("Wk", 8.0)), 3)
+    1.036
+    """
+    return np.sqrt(weighting_squared(name, frequency_hz))
+
+
+@lru_cache(maxsize=16)
+def weighting_poles(name: str) -> NDArray[np.complex128]:
+    """Return the poles [rad/s] of a weighting's ``W(s)``, read-only (cached)."""
+    poles = np.roots(weighting(name).analog()[1]).astype(complex)
+    poles.setflags(write=False)
+    return poles
 
 
 def weighting_filter(name: str, fs: float) -> NDArray[np.float64]:
