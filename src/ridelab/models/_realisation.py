@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["displacement_input", "state_space"]
+__all__ = ["displacement_input", "state_matrix", "state_space"]
 
 FloatArray = NDArray[np.float64]
 
@@ -80,6 +80,15 @@ def state_space(
     Cy = np.concatenate([Dq - Da @ Minv_K, Dv - Da @ Minv_C], axis=2)
     D = np.concatenate([Er + Da @ Minv_Kr, Erd + Da @ Minv_Cr], axis=2)
     return _state_matrix(Minv_K, Minv_C), B, Cy, D
+
+
+def state_matrix(M: FloatArray, C: FloatArray, K: FloatArray) -> FloatArray:
+    """Return ``A = [[0, I], [-M^-1 K, -M^-1 C]]`` of both realisations, ``(V, 2n, 2n)``.
+
+    ``M, C, K`` are ``(V, n, n)``.
+    """
+    Minv = np.linalg.inv(M)
+    return _state_matrix(Minv @ K, Minv @ C)
 
 
 def _state_matrix(Minv_K: FloatArray, Minv_C: FloatArray) -> FloatArray:
