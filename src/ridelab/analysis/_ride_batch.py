@@ -62,13 +62,14 @@ class VariantFamily:
     seat
         ``(x, y)`` of the seat from the centre of mass [m], or None (the centre of mass).
     outputs
-        The ride channels, in the order of :func:`ridelab.analysis._ride.ride_outputs`.
+        The stacked channels: by default the ride channels, in the order of
+        :func:`ridelab.analysis._ride.ride_outputs`.
     corners
         The corners (road inputs without ``.road``).
     template
         The base model's template (``""`` for a user model).
     origin
-        The base model with its seat, stacked on the ride channels (a batch of one).
+        The base model with its seat, stacked on ``outputs`` (a batch of one).
     slopes
         For an affine family, the derivatives of ``origin``'s arrays by each varied
         parameter, stacked on the first axis ``(P, ...)``; else None.
@@ -92,6 +93,7 @@ class VariantFamily:
         names: Sequence[str],
         *,
         seat: tuple[float, float] | None = None,
+        outputs: Sequence[str] | None = None,
     ) -> VariantFamily:
         """Return the family of ``base`` varying the parameters ``names``.
 
@@ -103,6 +105,9 @@ class VariantFamily:
             Parameter names, e.g. ``["front.damping", "rear.spring_rate"]``.
         seat
             Seat position ``(x, y)`` from the centre of mass [m]; the centre of mass if None.
+        outputs
+            The channels to stack (of the model with its seat); the ride channels
+            (:func:`ridelab.analysis._ride.ride_outputs`) if None, none for ``()``.
 
         Returns
         -------
@@ -123,7 +128,7 @@ class VariantFamily:
             raise ParameterError("parameters", "a parameter is named twice")
         base_values = np.array([known[name] for name in names], dtype=float)
         affine = set(names) <= linear_parameters(base)
-        model, origin = _ride_stack(base, {}, seat, None)
+        model, origin = _ride_stack(base, {}, seat, outputs)
         slopes = None
         if affine and names:
             columns = []
@@ -162,7 +167,7 @@ class VariantFamily:
         return build_model(self.base.with_parameters(changes) if changes else self.base)
 
     def stack(self, values: ArrayLike) -> LinearStack:
-        """Return the linear forms of the variants ``values`` ``(V, P)`` [SI], on the ride channels.
+        """Return the linear forms of the variants ``values`` ``(V, P)`` [SI], on ``outputs``.
 
         Returns
         -------
@@ -192,7 +197,10 @@ def _ride_stack(
     seat: tuple[float, float] | None,
     outputs: Sequence[str] | None,
 ) -> tuple[LinearModel, LinearStack]:
-    """Return the model of ``base`` with ``changes``, and it with its seat on the ride outputs."""
+    """Return the model of ``base`` with ``changes``, and it with its seat stacked on ``outputs``.
+
+    The ride outputs when ``outputs`` is None.
+    """
     model = build_model(base.with_parameters(changes) if changes else base)
     with_seat, ride = ride_outputs(model, seat)
     return model, LinearStack.from_models([with_seat], ride if outputs is None else outputs)
