@@ -9,13 +9,25 @@ from __future__ import annotations
 
 import difflib
 
-__all__ = ["ModelError", "ParameterError", "RidelabError", "VehicleFileError", "did_you_mean"]
+__all__ = [
+    "ModelError",
+    "ParameterError",
+    "RidelabError",
+    "VehicleFileError",
+    "did_you_mean",
+    "unknown_name",
+]
 
 
 def did_you_mean(word: str, choices: list[str], *, n: int = 1, cutoff: float = 0.6) -> str:
     """Return `` (did you mean 'a', 'b'?)`` for the closest choices, or an empty string."""
     close = difflib.get_close_matches(str(word), list(choices), n=n, cutoff=cutoff)
     return f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
+
+
+def unknown_name(kind: str, label: str, choices: list[str] | tuple[str, ...]) -> str:
+    """Return ``unknown <kind> '<label>'`` with the closest of ``choices`` suggested."""
+    return f"unknown {kind} {label!r}{did_you_mean(label, list(choices), n=3, cutoff=0.5)}"
 
 
 class RidelabError(Exception):

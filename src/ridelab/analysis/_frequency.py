@@ -344,7 +344,7 @@ class TransferFunction:
 
     def to_control(self, output: str, input_: str):
         """Return one entry as a python-control ``TransferFunction``."""
-        import control
+        import control  # optional: python-control is not a dependency
 
         return control.tf(self.numerator(output, input_), self.denominator)
 
@@ -361,7 +361,7 @@ def transfer_functions(
     -------
     TransferFunction
     """
-    import scipy.signal
+    import scipy.signal  # heavy: only when polynomials are asked for
 
     system = displacement_input_form(model, outputs)
     p, m = system.Cy.shape[0], system.B.shape[1]

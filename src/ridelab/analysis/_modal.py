@@ -225,7 +225,7 @@ class ModalAnalysis:
         ``natural_frequency_rad_s``, ``natural_frequency_hz``,
         ``damped_frequency_rad_s``, ``damping_ratio``, ``eigenvalue``, ``node_m``.
         """
-        import pandas as pd
+        import pandas as pd  # heavy: only when a table is asked for
 
         rows = [
             {

@@ -48,7 +48,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._errors import ModelError, ParameterError
+from .._errors import ModelError, ParameterError, unknown_name
 from ..models._linear import LinearModel
 from ..models._stack import GRAVITY, LinearStack
 from ._simulate import SimulationResult, _uniform_step, check_time_step
@@ -247,9 +247,7 @@ class _ForceLaw:
 
         def index(label: str) -> int:
             if label not in labels:
-                from ..models._linear import _unknown
-
-                raise ParameterError("element", _unknown("element", label, labels))
+                raise ParameterError("element", unknown_name("element", label, labels))
             return labels.index(label)
 
         for item in nonlinearities:
@@ -369,7 +367,7 @@ def simulate_nonlinear(
         If the output time step cannot resolve the fastest mode of the linear model
         (the limit of :func:`ridelab.simulate`), or ``max_step`` is not positive.
     """
-    import scipy.integrate
+    import scipy.integrate  # heavy: only for a nonlinear run, not on `import ridelab`
 
     t = np.asarray(time, dtype=float)
     dt = _uniform_step(t)

@@ -19,12 +19,13 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._errors import ModelError, ParameterError
+from .._errors import ModelError, ParameterError, unknown_name
+from .._io import write_table
 from ..models._linear import LinearModel
 from ..models._stack import FirstOrderForm, LinearStack
 from ..roads._wheel_inputs import RoadInput
@@ -38,9 +39,7 @@ from ._discrete import (
     recurrence_form,
 )
 from ._kernels import LANES, batch_kernel, dense_recurrence, modal_recurrence
-
-if TYPE_CHECKING:
-    from ._modal import ModalAnalysis
+from ._modal import ModalAnalysis, modal_analysis
 
 __all__ = [
     "BatchResult",
@@ -199,9 +198,7 @@ class SimulationResult:
         try:
             return self.outputs[self.channels.index(label)]
         except ValueError:
-            from ..models._linear import _unknown
-
-            raise ModelError(_unknown("channel", label, self.channels)) from None
+            raise ModelError(unknown_name("channel", label, self.channels)) from None
 
     @property
     def dt(self) -> float:
@@ -210,7 +207,7 @@ class SimulationResult:
 
     def to_dataframe(self) -> Any:
         """Return a :class:`pandas.DataFrame` with a ``time`` column and one per channel."""
-        import pandas as pd
+        import pandas as pd  # heavy: only when a table is asked for
 
         frame = pd.DataFrame(self.outputs.T, columns=list(self.channels))
         frame.insert(0, "time", self.time)
@@ -222,8 +219,6 @@ class SimulationResult:
         The file is written to a temporary name and renamed, so a failure leaves
         no partial file.
         """
-        from .._io import write_table
-
         return write_table(self.to_dataframe(), path)
 
 
@@ -248,8 +243,6 @@ def mode_initial_state(
     q0, qdot0
         Initial displacements and (zero) rates, shape ``(n_dof,)``.
     """
-    from ._modal import modal_analysis
-
     undamped = (modal_analysis(model) if modes is None else modes).undamped
     if not 1 <= number <= len(undamped):
         raise ParameterError(

@@ -83,7 +83,7 @@ def psd(
     nperseg = x.size if segment is None else int(segment)
     if not 8 <= nperseg <= x.size:
         raise ParameterError("segment", f"{nperseg} samples: expected 8 to {x.size}")
-    import scipy.signal
+    import scipy.signal  # heavy: only when a spectrum is asked for
 
     f, P = scipy.signal.welch(
         x, fs=fs, window=window, nperseg=nperseg, detrend=detrend, scaling="density"
@@ -114,7 +114,7 @@ def psd_peaks(
     """
     if not np.any(spectrum.density > 0):
         return np.empty(0)
-    import scipy.signal
+    import scipy.signal  # heavy: only when a spectrum is asked for
 
     # The one-sided density doubles every bin but 0 Hz; compared undoubled, that bin would
     # sit at half its height and a spectrum falling from 0 Hz would show a false peak at the

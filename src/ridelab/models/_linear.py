@@ -33,7 +33,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._errors import ModelError, did_you_mean
+from .._errors import ModelError, unknown_name
 from ._realisation import state_space
 
 __all__ = [
@@ -396,7 +396,7 @@ class LinearModel:
         for channel in self.channels:
             if channel.label == label:
                 return channel
-        raise ModelError(_unknown("channel", label, self.channel_labels))
+        raise ModelError(unknown_name("channel", label, self.channel_labels))
 
     def channel_indices(self, labels: Sequence[str]) -> list[int]:
         """Return the positions of the channels called ``labels`` in :attr:`channels`.
@@ -456,10 +456,6 @@ def channel_rows(matrix: FloatArray, n_inputs: int) -> tuple[FloatArray, ...]:
     n = (matrix.shape[-1] - 2 * n_inputs) // 3
     edges = np.cumsum([0, n, n, n, n_inputs, n_inputs])
     return tuple(matrix[..., edges[i] : edges[i + 1]] for i in range(5))
-
-
-def _unknown(kind: str, label: str, choices: Sequence[str]) -> str:
-    return f"unknown {kind} {label!r}{did_you_mean(label, list(choices), n=3, cutoff=0.5)}"
 
 
 def assemble(
