@@ -43,7 +43,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -367,14 +367,31 @@ def simulate_nonlinear(
         If the output time step cannot resolve the fastest mode of the linear model
         (the limit of :func:`ridelab.simulate`), or ``max_step`` is not positive.
     """
-    import scipy.integrate  # heavy: only for a nonlinear run, not on `import ridelab`
-
     t = np.asarray(time, dtype=float)
     dt = _uniform_step(t)
     check_time_step(model, dt)
-    # where the road has kinks (a bump's edges at each tyre), the integration restarts, so
-    # no step straddles one or steps over a bump; a road that does not list them (sampled)
-    # bounds the steps by the output step instead
+    stops, max_step = _stops(road, t, dt, max_step)
+    system = _System(model, _ForceLaw(model, nonlinearities), road)
+    x = _initial_state(model.n_dof, q0, qdot0)
+    scale = max(1e-3, float(np.max(np.abs(x))))
+    atol = rtol * scale if atol is None else atol
+    may_lift = any(isinstance(nl, TireLiftOff) for nl in nonlinearities)
+    states = _integrate(system, t, x, stops, may_lift, rtol=rtol, atol=atol, max_step=max_step)
+    return _outputs(model, t, states, system, outputs)
+
+
+def _stops(
+    road: Callable[[ArrayLike], tuple[FloatArray, FloatArray]] | None,
+    t: FloatArray,
+    dt: float,
+    max_step: float | None,
+) -> tuple[FloatArray, float]:
+    """Return the times the integration restarts at (the road's kinks, the end) and its step.
+
+    Where the road has kinks (a bump's edges at each tyre), the integration restarts, so
+    no step straddles one or steps over a bump; a road that does not list them (sampled)
+    bounds the steps by the output step instead.
+    """
     if road is None:
         breaks: NDArray[np.float64] | None = np.empty(0)
     else:
@@ -384,41 +401,11 @@ def simulate_nonlinear(
         max_step = np.inf if breaks is not None else dt
     elif not max_step > 0:
         raise ParameterError("max_step", f"{max_step:g} s: expected a positive step")
-    stops = np.append(breaks if breaks is not None else [], float(t[-1]))
-    may_lift = any(isinstance(nl, TireLiftOff) for nl in nonlinearities)
-    n, m = model.n_dof, model.n_inputs
-    law = _ForceLaw(model, nonlinearities)
-    A = np.array([e.coordinate_map for e in model.elements]).reshape(-1, n)
-    B = np.array([e.input_map for e in model.elements]).reshape(-1, m)
-    M_inv = np.linalg.inv(model.M)
-    zero_road = (np.zeros((m, 1)), np.zeros((m, 1)))
+    return np.append(breaks if breaks is not None else [], float(t[-1])), max_step
 
-    def road_at(ti: float) -> tuple[FloatArray, FloatArray]:
-        r, rd = road(ti) if road is not None else zero_road
-        return np.asarray(r, float)[:, 0], np.asarray(rd, float)[:, 0]
 
-    def deflections(ti: float, x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        r, rd = road_at(ti)
-        return A @ x[:n] + B @ r, A @ x[n:] + B @ rd, r
-
-    def rhs(ti: float, x: FloatArray) -> FloatArray:
-        delta, rate, _ = deflections(ti, x)
-        return np.concatenate([x[n:], -M_inv @ (A.T @ law(delta, rate))])
-
-    kinks = law.kinks()
-
-    def make_event(
-        g: Callable[[FloatArray, FloatArray], float],
-    ) -> Callable[[float, FloatArray], float]:
-        def event(ti: float, x: FloatArray) -> float:
-            delta, rate, _ = deflections(ti, x)
-            return float(g(delta, rate))
-
-        event.terminal = True  # type: ignore[attr-defined]
-        event.direction = 0.0  # type: ignore[attr-defined]
-        return event
-
-    events = [make_event(g) for g, _ in kinks]
+def _initial_state(n: int, q0: ArrayLike | None, qdot0: ArrayLike | None) -> FloatArray:
+    """Return ``[q0, qdot0]`` (zeros where omitted), checked against ``n`` coordinates."""
     x = np.concatenate(
         [
             np.zeros(n) if q0 is None else np.asarray(q0, float),
@@ -427,31 +414,104 @@ def simulate_nonlinear(
     )
     if x.shape != (2 * n,):
         raise ModelError(f"initial displacements and rates need shape ({n},)")
-    scale = max(1e-3, float(np.max(np.abs(x))))
-    atol = rtol * scale if atol is None else atol
-    states = np.empty((t.size, 2 * n))
-    states[0] = x
-    start, done, fired = float(t[0]), 1, None
-    while done < t.size:
-        # arm the events not sitting on their kink (a damper at rest arms none), and the one
-        # that just fired only for the opposite crossing
+    return x
+
+
+class _System:
+    """``M q'' = -sum_e a_e F_e(delta_e, delta_e')`` of a model and its force law, by state."""
+
+    def __init__(self, model: LinearModel, law: _ForceLaw, road: Any) -> None:
+        n, m = model.n_dof, model.n_inputs
+        self.n, self.law, self.road = n, law, road
+        self.A = np.array([e.coordinate_map for e in model.elements]).reshape(-1, n)
+        self.B = np.array([e.input_map for e in model.elements]).reshape(-1, m)
+        self.M_inv = np.linalg.inv(model.M)
+        self.Cr = model.Cr
+        self._zero_road = (np.zeros((m, 1)), np.zeros((m, 1)))
+        self.kinks = law.kinks()
+        self.events = [self._event(g) for g, _ in self.kinks]
+
+    def road_at(self, ti: float) -> tuple[FloatArray, FloatArray]:
+        """Return ``r`` and ``r'`` at the tyres at time ``ti``."""
+        r, rd = self.road(ti) if self.road is not None else self._zero_road
+        return np.asarray(r, float)[:, 0], np.asarray(rd, float)[:, 0]
+
+    def deflections(self, ti: float, x: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Return the elements' deflections and rates, and the road, at ``ti`` in state ``x``."""
+        r, rd = self.road_at(ti)
+        return self.A @ x[: self.n] + self.B @ r, self.A @ x[self.n :] + self.B @ rd, r
+
+    def rhs(self, ti: float, x: FloatArray) -> FloatArray:
+        """Return ``x'``."""
+        delta, rate, _ = self.deflections(ti, x)
+        return np.concatenate([x[self.n :], -self.M_inv @ (self.A.T @ self.law(delta, rate))])
+
+    def _event(
+        self, g: Callable[[FloatArray, FloatArray], float]
+    ) -> Callable[[float, FloatArray], float]:
+        def event(ti: float, x: FloatArray) -> float:
+            delta, rate, _ = self.deflections(ti, x)
+            return float(g(delta, rate))
+
+        event.terminal = True  # type: ignore[attr-defined]
+        event.direction = 0.0  # type: ignore[attr-defined]
+        return event
+
+    def armed(self, start: float, x: FloatArray, fired: int | None) -> list[Callable]:
+        """Arm the events not sitting on their kink (a damper at rest arms none).
+
+        The one that just fired is armed only for the opposite crossing.
+        """
         armed = []
-        for i, (event, (_, tolerance)) in enumerate(zip(events, kinks, strict=True)):
+        for i, (event, (_, tolerance)) in enumerate(zip(self.events, self.kinks, strict=True)):
             if i == fired or abs(event(start, x)) > tolerance:
                 armed.append(event)
             if i != fired:
                 event.direction = 0.0  # type: ignore[attr-defined]
+        return armed
+
+    def after_step(self, x: FloatArray, stop: float, may_lift: bool) -> FloatArray:
+        """Return the state after a restart at a kink of the road ``stop`` [s].
+
+        A step under a damped tyre: the damper's impulse jumps the rates by ``M^-1 Cr dr``,
+        as in the linear path; a step down cannot pull a tyre that may lift off.
+        """
+        rise = self.road.jump(stop) if hasattr(self.road, "jump") else None
+        if rise is None or not np.any(rise):
+            return x
+        if may_lift:
+            rise = np.maximum(rise, 0.0)
+        return np.concatenate([x[: self.n], x[self.n :] + self.M_inv @ (self.Cr @ rise)])
+
+
+def _integrate(
+    system: _System,
+    t: FloatArray,
+    x: FloatArray,
+    stops: FloatArray,
+    may_lift: bool,
+    **options: float,
+) -> FloatArray:
+    """Integrate from ``x`` at ``t[0]``, restarting at each stop and kink; states ``(N, 2n)``.
+
+    ``options`` are ``solve_ivp``'s ``rtol``, ``atol`` and ``max_step``.
+    """
+    import scipy.integrate  # heavy: only for a nonlinear run, not on `import ridelab`
+
+    states = np.empty((t.size, x.size))
+    states[0] = x
+    start, done, fired = float(t[0]), 1, None
+    while done < t.size:
+        armed = system.armed(start, x, fired)
         stop = float(stops[np.searchsorted(stops, start, side="right")])
         solution = scipy.integrate.solve_ivp(
-            rhs,
+            system.rhs,
             (start, stop),
             x,
             method="DOP853",
-            rtol=rtol,
-            atol=atol,
             dense_output=True,
             events=armed or None,
-            max_step=max_step,
+            **options,
         )
         if solution.status == -1:
             raise ModelError(
@@ -465,37 +525,34 @@ def simulate_nonlinear(
         if solution.status == 0:  # reached the end of the run, or a kink of the road
             if stop >= t[-1]:
                 break
-            x, start = solution.y[:, -1], stop
-            rise = road.jump(stop) if hasattr(road, "jump") else None
-            if rise is not None and np.any(rise):
-                # a step under a damped tyre: the damper's impulse jumps the rates by
-                # M^-1 Cr dr, as in the linear path; a step down cannot pull a tyre that
-                # may lift off
-                if may_lift:
-                    rise = np.maximum(rise, 0.0)
-                x = np.concatenate([x[:n], x[n:] + M_inv @ (model.Cr @ rise)])
+            x, start = system.after_step(solution.y[:, -1], stop, may_lift), stop
             continue
         which = next(j for j, times in enumerate(solution.t_events) if len(times))
         event = armed[which]
         before = end - 1e-6 * (end - start)
-        crossing = -np.sign(event(before, solution.sol(before)))
-        event.direction = -crossing  # type: ignore[attr-defined]
-        fired = events.index(event)
-        x = solution.y_events[which][0]
-        start = end
-    return _outputs(model, t, states, law, A, B, M_inv, road_at, outputs)
+        event.direction = np.sign(event(before, solution.sol(before)))  # type: ignore[attr-defined]
+        fired = system.events.index(event)
+        x, start = solution.y_events[which][0], end
+    return states
 
 
-def _outputs(model, t, states, law, A, B, M_inv, road_at, outputs) -> SimulationResult:
-    n, m = model.n_dof, model.n_inputs
+def _outputs(
+    model: LinearModel,
+    t: FloatArray,
+    states: FloatArray,
+    system: _System,
+    outputs: Sequence[str] | None,
+) -> SimulationResult:
+    """Return the chosen channels at the states; element forces by the nonlinear force law."""
+    n = model.n_dof
     chosen = model.channels if outputs is None else tuple(model.channel(o) for o in outputs)
     labels = [e.label for e in model.elements]
     Y = np.empty((len(chosen), t.size))
     for k, (ti, x) in enumerate(zip(t, states, strict=True)):
-        r, rd = road_at(float(ti))
-        delta, rate = A @ x[:n] + B @ r, A @ x[n:] + B @ rd
-        force = law(delta, rate)
-        qdd = -M_inv @ (A.T @ force)
+        r, rd = system.road_at(float(ti))
+        delta, rate = system.A @ x[:n] + system.B @ r, system.A @ x[n:] + system.B @ rd
+        force = system.law(delta, rate)
+        qdd = -system.M_inv @ (system.A.T @ force)
         for j, ch in enumerate(chosen):
             if ch.element:
                 Y[j, k] = force[labels.index(ch.element)]
@@ -507,6 +564,5 @@ def _outputs(model, t, states, law, A, B, M_inv, road_at, outputs) -> Simulation
                     + ch.road @ r
                     + ch.road_rate @ rd
                 )
-    del m
     Y.setflags(write=False)
     return SimulationResult(t, Y, tuple(ch.label for ch in chosen), tuple(ch.unit for ch in chosen))
