@@ -328,11 +328,37 @@ def recurrence_form(
 
     if modal is False:
         return dense(np.nan)
+    T, P = _modal_basis(eigenvalues, eigenvectors)
+    condition = float(np.linalg.cond(T))
+    if modal is None and not condition <= MODAL_CONDITION_LIMIT:
+        return dense(condition)
+    pairs, reals, residual = _blocks(np.linalg.solve(T, discrete.Phi @ T), P)
+    if modal is None and not residual <= MODAL_RESIDUAL_LIMIT:
+        return dense(condition)
+    return Recurrence(
+        modal=True,
+        T=T,
+        Gamma=np.linalg.solve(T, Gamma),
+        offset=offset,
+        pairs=pairs,
+        reals=reals,
+        Phi=discrete.Phi,
+        condition=condition,
+    )
+
+
+def _modal_basis(
+    eigenvalues: NDArray[np.complex128], eigenvectors: NDArray[np.complex128]
+) -> tuple[FloatArray, int]:
+    """Return the real modal basis ``T`` (notes of :func:`recurrence_form`) and its pair count.
+
+    An orthonormal basis of each pair's plane (Gram-Schmidt, twice, all pairs at once):
+    ``Re v`` and ``Im v`` themselves turn parallel as the pair nears a real double
+    eigenvalue (critical damping), their plane does not. Then the real eigenvectors.
+    """
+    n = eigenvectors.shape[0]
     upper = np.flatnonzero(eigenvalues.imag > 0)
     real = np.flatnonzero(eigenvalues.imag == 0)
-    # an orthonormal basis of each pair's plane (Gram-Schmidt, twice, all pairs at once): Re v
-    # and Im v themselves turn parallel as the pair nears a real double eigenvalue (critical
-    # damping), their plane does not
     first, second = eigenvectors[:, upper].real, eigenvectors[:, upper].imag
     first = first / np.linalg.norm(first, axis=0)
     for _ in range(2):
@@ -342,27 +368,19 @@ def recurrence_form(
     T[:, 0 : 2 * upper.size : 2] = first
     T[:, 1 : 2 * upper.size : 2] = second
     T[:, 2 * upper.size :] = eigenvectors[:, real].real
-    condition = float(np.linalg.cond(T))
-    if modal is None and not condition <= MODAL_CONDITION_LIMIT:
-        return dense(condition)
-    L = np.linalg.solve(T, discrete.Phi @ T)
-    P = upper.size
-    # the 2 x 2 blocks, and what is left off the block diagonal once they and the reals are out
+    return T, upper.size
+
+
+def _blocks(L: FloatArray, P: int) -> tuple[FloatArray, FloatArray, float]:
+    """Return the ``P`` 2 x 2 blocks ``(P, 4)`` of ``L``, its real diagonal, and the rest.
+
+    The rest: the largest entry off the blocks and the diagonal, relative to ``L``'s.
+    """
+    n = L.shape[0]
     even, odd = np.arange(0, 2 * P, 2), np.arange(1, 2 * P, 2)
     pairs = np.stack([L[even, even], L[even, odd], L[odd, even], L[odd, odd]], axis=1)
     rest = L.copy()
     rest[np.arange(n), np.arange(n)] = 0.0
     rest[even, odd] = rest[odd, even] = 0.0
-    residual = np.max(np.abs(rest)) / np.max(np.abs(L))
-    if modal is None and not residual <= MODAL_RESIDUAL_LIMIT:
-        return dense(condition)
-    return Recurrence(
-        modal=True,
-        T=T,
-        Gamma=np.linalg.solve(T, Gamma),
-        offset=offset,
-        pairs=pairs.reshape(P, 4),
-        reals=np.diag(L)[2 * P :].copy(),
-        Phi=discrete.Phi,
-        condition=condition,
-    )
+    residual = float(np.max(np.abs(rest)) / np.max(np.abs(L)))
+    return pairs.reshape(P, 4), np.diag(L)[2 * P :].copy(), residual

@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from .._errors import ModelError
 from ..models._linear import LinearModel
+from ..models._realisation import state_matrix
 
 __all__ = ["DampedMode", "ModalAnalysis", "OverdampedMode", "UndampedMode", "modal_analysis"]
 
@@ -341,9 +342,25 @@ def modal_analysis(model: LinearModel) -> ModalAnalysis:
     >>> [round(m.frequency, 4) for m in result.undamped]
     [5.8593, 9.4341]
     """
-    M, C, K = model.M, model.C, model.K
-    n = model.n_dof
-    A = model.state_space(outputs=()).A
+    eigenvalues, vectors = _state_eigen(model)
+    scale = max(float(np.max(np.abs(eigenvalues))), np.finfo(float).tiny)
+    modes, overdamped = _damped_modes(model, eigenvalues, vectors)
+    return ModalAnalysis(
+        name=model.name,
+        template=model.template,
+        coordinates=model.coordinates,
+        eigenvalues=eigenvalues,
+        modes=modes,
+        overdamped=overdamped,
+        undamped=_undamped_modes(model),
+        stable=bool(np.all(eigenvalues.real < -1e-12 * scale)),
+        proportional_damping=_proportional(model.M, model.C, model.K),
+    )
+
+
+def _state_eigen(model: LinearModel) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """Return the state matrix's eigenvalues (read-only, rounding noise cleaned) and vectors."""
+    A = state_matrix(model.M[None], model.C[None], model.K[None])[0]
     if not np.all(np.isfinite(A)):
         raise ModelError("the state matrix M^-1 K, M^-1 C overflows: check the parameters' scale")
     eigenvalues, vectors = scipy.linalg.eig(A)
@@ -353,8 +370,14 @@ def modal_analysis(model: LinearModel) -> ModalAnalysis:
         eigenvalues = 1j * eigenvalues.imag
     eigenvalues = np.where(np.abs(eigenvalues) <= 1e-12 * scale, 0.0, eigenvalues)
     eigenvalues.setflags(write=False)
-    coordinates = model.coordinates
+    return eigenvalues, vectors
 
+
+def _damped_modes(
+    model: LinearModel, eigenvalues: NDArray[np.complex128], vectors: NDArray[np.complex128]
+) -> tuple[tuple[DampedMode, ...], tuple[OverdampedMode, ...]]:
+    """Return the oscillatory modes (ascending ``wn``) and the real eigenvalues (ascending)."""
+    n, coordinates, M = model.n_dof, model.coordinates, model.M
     modes, overdamped = [], []
     for value, vector in zip(eigenvalues, vectors.T, strict=True):
         shape = vector[:n]
@@ -382,8 +405,13 @@ def modal_analysis(model: LinearModel) -> ModalAnalysis:
             )
     modes.sort(key=lambda m: m.natural_frequency)
     overdamped.sort(key=lambda m: abs(m.eigenvalue))
+    return tuple(modes), tuple(overdamped)
 
-    omega_squared, phi = scipy.linalg.eigh(K, M)
+
+def _undamped_modes(model: LinearModel) -> tuple[UndampedMode, ...]:
+    """Return the modes of ``K phi = w^2 M phi``, ascending, largest component +1 in sign."""
+    coordinates, M = model.coordinates, model.M
+    omega_squared, phi = scipy.linalg.eigh(model.K, M)
     undamped = []
     for w2, shape in zip(omega_squared, phi.T, strict=True):
         shape = shape * np.sign(shape[np.argmax(np.abs(shape))])
@@ -398,19 +426,11 @@ def modal_analysis(model: LinearModel) -> ModalAnalysis:
                 _node(shape, coordinates, M),
             )
         )
+    return tuple(undamped)
 
+
+def _proportional(M: NDArray[np.float64], C: NDArray[np.float64], K: NDArray[np.float64]) -> bool:
+    """Tell whether ``C M^-1 K = K M^-1 C`` (classical damping), to rounding."""
     commutator = C @ np.linalg.solve(M, K) - K @ np.linalg.solve(M, C)
     bound = np.linalg.norm(C) * np.linalg.norm(np.linalg.inv(M)) * np.linalg.norm(K)
-    proportional = bool(np.linalg.norm(commutator) <= 1e-9 * bound) if bound > 0 else True
-
-    return ModalAnalysis(
-        name=model.name,
-        template=model.template,
-        coordinates=coordinates,
-        eigenvalues=eigenvalues,
-        modes=tuple(modes),
-        overdamped=tuple(overdamped),
-        undamped=tuple(undamped),
-        stable=bool(np.all(eigenvalues.real < -1e-12 * scale)),
-        proportional_damping=proportional,
-    )
+    return bool(np.linalg.norm(commutator) <= 1e-9 * bound) if bound > 0 else True

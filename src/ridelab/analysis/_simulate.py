@@ -420,77 +420,101 @@ def _step(
     touch of the fresh result's pages) are most of the work, so the call takes
     a little more than half as long.
     """
-    n, (m, N) = form.T.shape[0], U.shape
-    G = np.hstack(
-        [system.Cy @ form.T, system.Cy @ form.offset + system.Dy]
-        + ([system.Ey] if rate is not None else [])
-    )
-    # time-major: each block's outputs are one contiguous stretch of memory
-    Y = np.empty((N, G.shape[0]))
-    G_T = np.ascontiguousarray(G.T)
-    block = min(_BLOCK, N)
-    n_blocks = -(-N // block)
-    forcing = np.hstack([form.Gamma.T, np.eye(m)])
-    z0 = form.initial_state(x0, U[:, 0])
+    stepper = _Stepper(system, form, x0, U, rate)
+    if threads < 2 or stepper.n_blocks < 2:
+        return stepper.serial()
+    return stepper.threaded()
 
-    def span(b: int) -> tuple[int, int]:
-        """First and one-past-last step of block ``b``."""
-        return b * block, min((b + 1) * block, N)
 
-    def fill(b: int, rows: FloatArray) -> None:
+class _Stepper:
+    """The block-by-block work of :func:`_step`: forcing, recurrence and outputs of a block."""
+
+    def __init__(
+        self,
+        system: DisplacementInputSystem,
+        form: Recurrence,
+        x0: FloatArray,
+        U: FloatArray,
+        rate: FloatArray | None,
+    ) -> None:
+        self.form, self.U, self.rate = form, U, rate
+        self.n, (self.m, self.N) = form.T.shape[0], U.shape
+        G = np.hstack(
+            [system.Cy @ form.T, system.Cy @ form.offset + system.Dy]
+            + ([system.Ey] if rate is not None else [])
+        )
+        self.width = G.shape[1]
+        # time-major: each block's outputs are one contiguous stretch of memory
+        self.Y = np.empty((self.N, G.shape[0]))
+        self.G_T = np.ascontiguousarray(G.T)
+        self.block = min(_BLOCK, self.N)
+        self.n_blocks = -(-self.N // self.block)
+        self.forcing = np.hstack([form.Gamma.T, np.eye(self.m)])
+        self.z0 = form.initial_state(x0, U[:, 0])
+
+    def span(self, b: int) -> tuple[int, int]:
+        """Return the first and one-past-last step of block ``b``."""
+        return b * self.block, min((b + 1) * self.block, self.N)
+
+    def fill(self, b: int, rows: FloatArray) -> None:
         """Write block ``b``'s ``[w, u, u']`` into ``rows`` (one per step of the block)."""
-        start, stop = span(b)
-        np.matmul(U[:, start:stop].T, forcing, out=rows[:, : n + m])
-        if rate is not None:
-            rows[:, n + m :] = rate[:, start:stop].T
+        start, stop = self.span(b)
+        n, m = self.n, self.m
+        np.matmul(self.U[:, start:stop].T, self.forcing, out=rows[:, : n + m])
+        if self.rate is not None:
+            rows[:, n + m :] = self.rate[:, start:stop].T
         if b == 0:
-            rows[0, :n] = z0
+            rows[0, :n] = self.z0
 
-    def recur(rows: FloatArray) -> None:
+    def recur(self, rows: FloatArray) -> None:
         """Overwrite the forcing of ``rows[1:]`` with the states, from the state ``rows[0]``."""
-        if form.modal:
-            modal_recurrence(form.pairs, form.reals, rows)
+        if self.form.modal:
+            modal_recurrence(self.form.pairs, self.form.reals, rows)
         else:
-            dense_recurrence(form.Phi, rows)
+            dense_recurrence(self.form.Phi, rows)
 
-    if threads < 2 or n_blocks < 2:
-        # one block of [z, u, u'] at a time, and the state before it in row 0
-        Z = np.empty((block + 1, G.shape[1]))
-        for b in range(n_blocks):
-            start, stop = span(b)
+    def serial(self) -> FloatArray:
+        """Return the outputs ``(p, N)``, one block of ``[z, u, u']`` at a time."""
+        # the state before the block in row 0
+        Z = np.empty((self.block + 1, self.width))
+        for b in range(self.n_blocks):
+            start, stop = self.span(b)
             rows = Z[1 : stop - start + 1]
-            fill(b, rows)
-            recur(rows if b == 0 else Z[: stop - start + 1])
-            np.matmul(rows, G_T, out=Y[start:stop])
+            self.fill(b, rows)
+            self.recur(rows if b == 0 else Z[: stop - start + 1])
+            np.matmul(rows, self.G_T, out=self.Y[start:stop])
             Z[0] = Z[stop - start]
-        return Y.T
-    # [z, u, u'] of every step: the helper thread reads blocks behind the recurrence
-    Z = np.empty((N, G.shape[1]))
+        return self.Y.T
 
-    def output(b: int) -> None:
-        start, stop = span(b)
-        np.matmul(Z[start:stop], G_T, out=Y[start:stop])
+    def threaded(self) -> FloatArray:
+        """Return the outputs ``(p, N)``, a helper thread computing them behind the recurrence."""
+        # [z, u, u'] of every step: the helper thread reads blocks behind the recurrence
+        Z = np.empty((self.N, self.width))
 
-    blocks = _Blocks(n_blocks)
-    helper = None
-    try:
+        def output(b: int) -> None:
+            start, stop = self.span(b)
+            np.matmul(Z[start:stop], self.G_T, out=self.Y[start:stop])
+
+        blocks = _Blocks(self.n_blocks)
+        helper = None
         try:
-            helper = _helper().submit(blocks.drain_front, output)
-        except RuntimeError:  # the interpreter is shutting down: no new threads
-            pass
-        for b in range(n_blocks):
-            start, stop = span(b)
-            fill(b, Z[start:stop])
-            recur(Z[max(start - 1, 0) : stop])
-            blocks.finished(b)
-        while (b := blocks.take_back()) is not None:
-            output(b)
-    finally:
-        blocks.stop()
-        # not started (the helper thread is busy with another call): nothing to wait for
-        if helper is not None and not helper.cancel():
-            helper.result()
-    return Y.T
+            try:
+                helper = _helper().submit(blocks.drain_front, output)
+            except RuntimeError:  # the interpreter is shutting down: no new threads
+                pass
+            for b in range(self.n_blocks):
+                start, stop = self.span(b)
+                self.fill(b, Z[start:stop])
+                self.recur(Z[max(start - 1, 0) : stop])
+                blocks.finished(b)
+            while (b := blocks.take_back()) is not None:
+                output(b)
+        finally:
+            blocks.stop()
+            # not started (the helper thread is busy with another call): nothing to wait for
+            if helper is not None and not helper.cancel():
+                helper.result()
+        return self.Y.T
 
 
 class _Blocks:
