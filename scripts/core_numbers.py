@@ -36,7 +36,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -75,6 +75,18 @@ OPTIMIZE_RTOL = 1e-6
 # global error is larger: 1e-6 of a channel's largest value.
 NONLINEAR_RTOL = 1e-6
 DEFAULT_RTOL = 1e-12
+# The transfer functions' numerator coefficients are ill-conditioned: a change of one ulp in
+# every parameter moves them by up to 4e-5 of a polynomial's largest coefficient (ctms-bus's
+# tyre force), so their values are held to 1e-3. The denominators hold to 1e-12.
+TF_NUMERATOR_RTOL = 1e-3
+# A channel whose largest value is below this fraction of the largest of its unit in the same
+# analysis is zero but for rounding (the full car's roll on identical tracks): its tolerance is
+# then its unit's, and a phase of it is undefined (nan).
+NEGLIGIBLE = 1e-9
+# ISO 8608 roads at the vehicles are sampled at a dx that divides no wheelbase: a rear tyre's
+# level lead-in holds the first sample behind it, which flips by one sample where the wheelbase
+# is a multiple of dx (4.75 m at the default 0.05 m).
+ROAD_DX = 0.0437
 ABSOLUTE_FLOOR = 1e-300
 
 
@@ -106,13 +118,46 @@ class _Table:
 
     rows: list[Row] = field(default_factory=list)
     keys: set[str] = field(default_factory=set)
+    families: dict[str, str] = field(default_factory=dict)
 
-    def add(self, group: str, label: str, value: Any, rtol: float | None = None) -> None:
+    def add(
+        self,
+        group: str,
+        label: str,
+        value: Any,
+        rtol: float | None = None,
+        family: str | None = None,
+    ) -> None:
+        """Add a row; ``family`` names the quantity of the same unit a negligible group joins."""
         key = f"{group}/{label}"
         if key in self.keys:
             raise ValueError(f"key {key!r} is made twice")
         self.keys.add(key)
         self.rows.append(Row(group, key, math.nan if value is None else float(value), rtol))
+        if family is not None:
+            self.families[group] = family
+
+    def finished(self) -> list[Row]:
+        """Return the rows, each negligible group (see ``NEGLIGIBLE``) moved into its family.
+
+        A family that takes a group gets a row ``<family>/largest``, its largest |value|, so
+        that the moved rows are held to 1e-12 of it.
+        """
+        largest: dict[str, float] = {}
+        for row in self.rows:
+            if math.isfinite(row.value):
+                for name in (row.group, self.families.get(row.group)):
+                    if name is not None:
+                        largest[name] = max(largest.get(name, 0.0), abs(row.value))
+        moved = {
+            group: family
+            for group, family in self.families.items()
+            if largest.get(group, 0.0) <= NEGLIGIBLE * largest.get(family, 0.0)
+        }
+        rows = [replace(row, group=moved.get(row.group, row.group)) for row in self.rows]
+        for family in sorted(set(moved.values())):
+            rows.append(Row(family, f"{family}/largest", largest[family]))
+        return rows
 
     def values(self, group: str, labels: Iterable[Any], values: Iterable[Any], **kw: Any) -> None:
         for label, value in zip(labels, values, strict=True):
@@ -210,28 +255,43 @@ def _undamped_modes(analysis: Any) -> Iterator[tuple[str, float, Any, Any, float
         yield mode.label, mode.frequency, mode.shape, mode.normalized_shape(), mode.node
 
 
+def _canonical(shape: Any) -> np.ndarray:
+    """Return ``shape`` over its largest component, ties going to the first coordinate.
+
+    The API scales a shape by its largest component; where two are equal by symmetry (a
+    tramp mode's two wheels) rounding picks one. The magnitudes are kept as they come.
+    """
+    shape = np.asarray(shape)
+    magnitude = np.abs(shape)
+    k = int(np.argmax(magnitude >= (1 - 1e-9) * magnitude.max()))
+    return shape / (shape[k] / abs(shape[k]))
+
+
 def _modal(table: _Table, name: str, model: Any) -> None:
     analysis = ridelab.modal_analysis(model)
     coordinates = model.coordinates
-    for i, value in enumerate(analysis.eigenvalues):
-        table.complex(f"modes/{name}/eigenvalues", str(i), value)
+    eigenvalues = np.asarray(analysis.eigenvalues)
+    for i, k in enumerate(np.lexsort((eigenvalues.imag, np.abs(eigenvalues)))):
+        table.complex(f"modes/{name}/eigenvalues", str(i), eigenvalues[k])
     for i, (label, value, wn, wd, zeta, shape) in enumerate(_damped_modes(analysis), 1):
         mode = f"{i} {label}"
         table.complex(f"modes/{name}/damped_eigenvalues", mode, value)
         table.add(f"modes/{name}/natural_frequency", mode, wn)
         table.add(f"modes/{name}/damped_frequency", mode, wd)
         table.add(f"modes/{name}/damping_ratio", mode, zeta)
-        for coordinate, z in zip(coordinates, shape, strict=True):
+        table.values(f"shape/{name}/damped_magnitude/{mode}", coordinates, np.abs(shape))
+        for coordinate, z in zip(coordinates, _canonical(shape), strict=True):
             table.complex(f"shape/{name}/damped/{mode}", coordinate, z)
     for i, (label, value, shape) in enumerate(_overdamped_modes(analysis), 1):
         mode = f"{i} {label}"
         table.add(f"modes/{name}/real_eigenvalues", mode, value)
-        table.values(f"shape/{name}/overdamped/{mode}", coordinates, shape)
+        table.values(f"shape/{name}/overdamped/{mode}", coordinates, _canonical(shape))
     for i, (label, w, shape, normalised, node) in enumerate(_undamped_modes(analysis), 1):
         mode = f"{i} {label}"
         table.add(f"modes/{name}/undamped_frequency", mode, w)
-        table.values(f"shape/{name}/undamped/{mode}", coordinates, shape)
-        table.values(f"shape/{name}/undamped_m/{mode}", coordinates, normalised)
+        table.values(f"shape/{name}/undamped_magnitude/{mode}", coordinates, np.abs(shape))
+        table.values(f"shape/{name}/undamped/{mode}", coordinates, _canonical(shape))
+        table.values(f"shape/{name}/undamped_m/{mode}", coordinates, _canonical(normalised))
         table.add(f"modes/{name}/node/{mode}", "node", node)
     table.add(f"modes/{name}/flags", "stable", analysis.stable)
     table.add(f"modes/{name}/flags", "proportional_damping", analysis.proportional_damping)
@@ -314,13 +374,20 @@ def _batch_frf(models: Sequence[Any], omega: np.ndarray) -> np.ndarray:
     return np.moveaxis(ridelab.frequency_response_batch(models, omega), 1, -1)
 
 
-def _transfer_at(model: Any, s: np.ndarray) -> tuple[np.ndarray, Sequence[str], Sequence[str]]:
-    """Return the transfer functions evaluated at ``s``: (output, input, point), with the labels."""
+def _transfer_at(
+    model: Any, s: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, Sequence[str], Sequence[str]]:
+    """Return the numerators (output, input, point) and the denominator (point) at ``s``."""
     tf = ridelab.transfer_functions(model)
     numerators = np.asarray(tf.numerators)  # (output, input, coefficient), highest power first
-    den = np.polyval(tf.denominator, s)
-    values = np.apply_along_axis(lambda c: np.polyval(c, s), -1, numerators) / den
-    return values, tf.outputs, tf.inputs
+    values = np.apply_along_axis(lambda c: np.polyval(c, s), -1, numerators)
+    return values, np.polyval(tf.denominator, s), tf.outputs, tf.inputs
+
+
+def _units(model: Any) -> dict[str, str]:
+    """Return each channel's unit, by label."""
+    ss = model.state_space()
+    return dict(zip(ss.outputs, ss.output_units, strict=True))
 
 
 def _harmonic(model: Any, omega: float) -> tuple[np.ndarray, np.ndarray]:
@@ -330,29 +397,43 @@ def _harmonic(model: Any, omega: float) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(amplitude), np.asarray(phase)
 
 
-def _frf_table(table: _Table, prefix: str, H: Any, outputs: Any, inputs: Any, points: Any) -> None:
+def _frf_table(
+    table: _Table, prefix: str, H: Any, outputs: Any, inputs: Any, points: Any, **kw: Any
+) -> None:
+    """One group per (output, input), joining its input's and unit's family if negligible."""
+    units = kw.pop("units", {})
     for i, output in enumerate(outputs):
         for j, input_ in enumerate(inputs):
+            family = f"{prefix}/*/{input_}/[{units[output]}]" if output in units else None
             for k, point in enumerate(points):
-                table.complex(f"{prefix}/{output}/{input_}", point, H[i, j, k])
+                table.complex(f"{prefix}/{output}/{input_}", point, H[i, j, k], family=family, **kw)
 
 
 def _frequency(table: _Table, name: str, model: Any, variants: list[Any]) -> None:
     omega = 2 * np.pi * FREQUENCIES_HZ
     points = [f"{f:.6g}Hz" for f in FREQUENCIES_HZ]
-    _frf_table(table, f"frf/{name}", *_frf(model, omega), points)
-    _frf_table(table, f"road_frf/{name}", *_road_frf(model, omega), points)
+    units = _units(model)
+    _frf_table(table, f"frf/{name}", *_frf(model, omega), points, units=units)
+    _frf_table(table, f"road_frf/{name}", *_road_frf(model, omega), points, units=units)
     H = _batch_frf(variants, omega)
     outputs, inputs = _frf(model, omega)[1:]
     for v in range(H.shape[0]):
-        _frf_table(table, f"batch_frf/{name}/v{v}", H[v], outputs, inputs, points)
+        _frf_table(table, f"batch_frf/{name}/v{v}", H[v], outputs, inputs, points, units=units)
     labels = [f"s={s:.6g}" for s in TF_POINTS]
-    _frf_table(table, f"tf/{name}", *_transfer_at(model, TF_POINTS), labels)
+    numerators, denominator, outputs, inputs = _transfer_at(model, TF_POINTS)
+    _frf_table(table, f"tf_num/{name}", numerators, outputs, inputs, labels, rtol=TF_NUMERATOR_RTOL)
+    for label, value in zip(labels, denominator, strict=True):
+        table.complex(f"tf_den/{name}", label, value)
     for f in HARMONIC_HZ:
         amplitude, phase = _harmonic(model, 2 * np.pi * f)
+        largest: dict[str, float] = {}
+        for channel, a in zip(model.channel_labels, amplitude, strict=True):
+            largest[units[channel]] = max(largest.get(units[channel], 0.0), a)
         for channel, a, p in zip(model.channel_labels, amplitude, phase, strict=True):
-            table.add(f"harmonic/{name}/{channel}/amplitude", f"{f}Hz", a)
-            table.add(f"harmonic/{name}/{channel}/phase", f"{f}Hz", p)
+            family = f"harmonic/{name}/*/amplitude/[{units[channel]}]"
+            table.add(f"harmonic/{name}/{channel}/amplitude", f"{f}Hz", a, family=family)
+            negligible = a <= NEGLIGIBLE * largest[units[channel]]
+            table.add(f"harmonic/{name}/{channel}/phase", f"{f}Hz", None if negligible else p)
 
 
 # ----------------------------------------------------------------------------- ride
@@ -411,10 +492,15 @@ def _ride(table: _Table, name: str, model: Any, source: Any) -> None:
         for v, s in np.ndindex(values.shape):
             table.add(f"ride_batch/{name}/{metric}", f"v{v}/{RIDE_SPEEDS[s]}m/s", values[v, s])
     psd, rms, outputs = _road_response(model)
+    units = _units(model)
     for i, output in enumerate(outputs):
-        table.values(f"road_psd/{name}/{output}", [f"{f}Hz" for f in ROAD_PSD_HZ], psd[i])
-        table.add(f"road_rms/{name}/{output}", "rms", rms[i])
-    road = ridelab.IsoRoad(spectrum, seed=1)
+        family = f"[{units[output]}]"
+        for f, value in zip(ROAD_PSD_HZ, psd[i], strict=True):
+            table.add(
+                f"road_psd/{name}/{output}", f"{f}Hz", value, family=f"road_psd/{name}/{family}"
+            )
+        table.add(f"road_rms/{name}/{output}", "rms", rms[i], family=f"road_rms/{name}/{family}")
+    road = ridelab.IsoRoad(spectrum, seed=1, dx=ROAD_DX)
     timed = ridelab.ride_metrics_time_domain(
         model, road, ROAD_SPEED, 3.0, dt=_time_step(model), seat=seat, travel=TRAVEL, settle=1.0
     )
@@ -431,11 +517,12 @@ def _channels(result: Any, labels: Sequence[str]) -> Iterator[tuple[str, np.ndar
         yield label, np.asarray(result[label])
 
 
-def _signal_rows(table: _Table, group: str, x: np.ndarray, rtol: float | None = None) -> None:
-    table.add(group, "rms", np.sqrt(np.mean(x**2)), rtol)
-    table.add(group, "peak", np.max(np.abs(x)), rtol)
+def _signal_rows(table: _Table, group: str, x: np.ndarray, **kw: Any) -> None:
+    """RMS, peak and a few samples of one channel."""
+    table.add(group, "rms", np.sqrt(np.mean(x**2)), **kw)
+    table.add(group, "peak", np.max(np.abs(x)), **kw)
     for k in np.linspace(0, x.size - 1, N_SAMPLES).astype(int):
-        table.add(group, f"t{k}", x[k], rtol)
+        table.add(group, f"t{k}", x[k], **kw)
 
 
 def _batch_stats(batch: Any) -> tuple[np.ndarray, np.ndarray, Sequence[str]]:
@@ -454,37 +541,42 @@ def _nonlinearities(model: Any) -> list[Any]:
 def _simulation(table: _Table, name: str, model: Any, variants: list[Any]) -> None:
     dt = _time_step(model)
     t = ridelab.time_grid(SIM_DURATION, dt)
-    labels = model.channel_labels
+    labels, units = model.channel_labels, _units(model)
     roads = {
         "sine": ridelab.Sine(0.01, 5.0),
-        "iso_c": ridelab.IsoRoad(iso_8608.class_spectrum("C"), seed=1),
+        "iso_c": ridelab.IsoRoad(iso_8608.class_spectrum("C"), seed=1, dx=ROAD_DX),
     }
     for road_name, road in roads.items():
         inputs = ridelab.wheel_inputs(model, road, ROAD_SPEED, t)
         result = ridelab.simulate(model, t, inputs)
         for label, x in _channels(result, labels):
-            _signal_rows(table, f"sim/{name}/{road_name}/{label}", x)
+            family = f"sim/{name}/{road_name}/[{units[label]}]"
+            _signal_rows(table, f"sim/{name}/{road_name}/{label}", x, family=family)
     q0, qdot0 = ridelab.mode_initial_state(model, 1)
     free_t = ridelab.time_grid(FREE_DURATION, dt)
     free = ridelab.simulate(model, free_t, q0=q0, qdot0=qdot0)
     table.values(f"free/{name}/q0", model.coordinates, q0)
     table.values(f"free/{name}/qdot0", model.coordinates, qdot0)
     for label, x in _channels(free, labels):
-        _signal_rows(table, f"free/{name}/{label}", x)
+        _signal_rows(table, f"free/{name}/{label}", x, family=f"free/{name}/[{units[label]}]")
     _spectrum(table, f"free_psd/{name}", free["body.bounce"], 1.0 / dt)
 
     inputs = ridelab.wheel_inputs(model, roads["iso_c"], ROAD_SPEED, t)
     rms, peak, channels = _batch_stats(ridelab.simulate_batch(variants, t, inputs))
     for c, label in enumerate(channels):
+        family = f"sim_batch/{name}/[{units[label]}]"
         for v in range(rms.shape[0]):
-            table.add(f"sim_batch/{name}/{label}", f"v{v}.rms", rms[v, c])
-            table.add(f"sim_batch/{name}/{label}", f"v{v}.peak", peak[v, c])
+            table.add(f"sim_batch/{name}/{label}", f"v{v}.rms", rms[v, c], family=family)
+            table.add(f"sim_batch/{name}/{label}", f"v{v}.peak", peak[v, c], family=family)
 
     t_nl = ridelab.time_grid(1.0, dt)
     bump = ridelab.road_function(model, ridelab.Bump(0.08, 0.5, 2.0), 10.0, t_start=0.0, t_end=1.0)
     result = ridelab.simulate_nonlinear(model, t_nl, _nonlinearities(model), bump)
     for label, x in _channels(result, labels):
-        _signal_rows(table, f"iterative/nonlinear/{name}/{label}", x, NONLINEAR_RTOL)
+        family = f"iterative/nonlinear/{name}/[{units[label]}]"
+        _signal_rows(
+            table, f"iterative/nonlinear/{name}/{label}", x, rtol=NONLINEAR_RTOL, family=family
+        )
     table.values(f"static/{name}", range(len(model.elements)), ridelab.static_forces(model))
 
 
@@ -798,7 +890,7 @@ def collect() -> list[Row]:
     _reproduction(table)
     _report(table)
     _iterative(table)
-    return table.rows
+    return table.finished()
 
 
 def write(rows: Sequence[Row], path: Path) -> None:
