@@ -10,36 +10,66 @@ to a sine road (Sec. 3.2).
 
 ridelab's values come from the ``palli2022-innova`` preset: Table 2's springs,
 dampers and lever arms with the mass and pitch inertia the paper omits, fitted to its
-eigenvalues by :func:`ridelab.design.palli2022_mass_inertia`. Each printed number is a
-:class:`ReproductionRow`; where it differs from ridelab's by more than the tolerance, its
-reason is computed here (the checks of :mod:`ridelab.report._checks`, the symbolic
-equations of :func:`ridelab.symbolic.derive`, the paper's own other numbers), never
-written by hand.
+eigenvalues by :func:`ridelab.design.palli2022_mass_inertia`.
+
+The reproduction is table-driven. The paper's numbers and equations, where it prints
+them and what each is compared with, are a data file (``data/palli2022.toml``, read by
+:func:`palli2022_table`). :func:`reproduce_palli2022` computes ridelab's quantities once
+(the report's analyses, the fit, the symbolic derivation, the steady amplitudes over a
+grid of masses), then turns each row of the table into a :class:`ReproductionRow` by
+the comparison rule its ``kind`` names (:data:`RULES`). Where a row differs, its reason
+is computed by the function it names (:data:`REASONS`: the checks of
+:mod:`ridelab.report._checks`, the symbolic equations of :func:`ridelab.symbolic.derive`,
+the paper's own other numbers), never written by hand.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import re
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cache
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
+from ..analysis._frequency import frequency_response_batch
+from ..design._identify import Identification, palli2022_mass_inertia
 from ..models._files import load_vehicle
+from ..models._templates import build_model
+from ..models._vehicle import Vehicle, unit_of
+from ..roads._spec import parse_road
+from ..roads._wheel_inputs import input_lags
 from ._checks import (
     FrequencyPairCheck,
+    InverseSumCheck,
     check_frequency_pair,
     check_inverse_eigenvalue_sum,
     mode_ratio_inertia_ratio,
 )
 from ._data import RIDE_SPEEDS, ReportData, report_data
+from ._palli2022_equations import (
+    EQUATION_CHECKS,
+    EQUATION_REASONS,
+    Equations,
+    MatrixCheck,
+    check_equations,
+)
+from ._paper_table import PaperTable, PrintedRow, TableSpec, load_paper_table
 
 __all__ = [
-    "PALLI2022",
+    "NOTES",
+    "QUANTITIES",
+    "REASONS",
     "REPRODUCE_STEPS",
+    "RULES",
+    "TABLE_SPEC",
+    "Evidence",
     "MatrixCheck",
     "Reproduction",
     "ReproductionRow",
+    "palli2022_table",
     "reproduce_palli2022",
 ]
 
@@ -47,34 +77,6 @@ PRESET = "palli2022-innova"
 #: The paper's road (Sec. 3.2): 10 mm amplitude, 5 m wavelength, at 50 km/h.
 ROAD = "sine:amplitude=10mm,wavelength=5m"
 SPEED = 50.0 / 3.6
-#: Relative difference [-] within which a number agrees: the accuracy of the m, J fit.
-TOLERANCE = 0.01
-
-#: The numbers as printed, by where they are printed.
-PALLI2022: dict[str, Any] = {
-    "damped_frequency": (3.516, 7.366),  # Eq. 9 [rad/s]
-    "real_part": (-1.4145, -6.7998),  # Eq. 10, -zeta wn [1/s]
-    "natural_frequency": (4.0299, 5.4298),  # Sec. 3.1, after Eq. 10 [rad/s]
-    "damping_ratio": (0.270, 0.3263),  # Sec. 3.1, after Eq. 10
-    "mode_ratio": (-2.0963, 0.5963),  # Sec. 3.1, A1/B1 and A2/B2 [m/rad]
-    "natural_frequency_eq11_12": (4.2099, 5.4298),  # Eqs. 11-12, Fig. 2 [rad/s]
-    "initial_state_bounce": (1.0, -2.0963),  # Sec. 3.2, "[1, -2.0963]^T", integrator 3
-    "initial_state_pitch": (1.0, 1.0),  # Sec. 3.2, "[1, 1]^T", integrator 1
-    "psd_peak": (4.2, 5.4),  # Sec. 3.2, Figs. 4 and 5 [rad/s]
-    "road_amplitude": 0.010,  # Sec. 3.2, 10 mm [m]
-    "wavelength": 5.0,  # [m]
-    "speed_km_h": 50.0,
-    "period": 0.36,  # T = lambda / V [s]
-    "omega": 17.453,  # [rad/s]
-    "phi": 17.453,  # "phi = l1/l2 2 3.14 = 17.453 rad/s"
-    "rear_phase": 3.14,  # Y2 = 0.01 sin(17.453 t - 3.14) [rad]
-    "bounce_amplitude": 0.004,  # "nearly 4 mm" [m]
-    "pitch_amplitude": 1.6e-3,  # [rad]
-    # Table 2 (Sec. 2): per axle
-    "stiffness": (13498.7, 25793.7),  # [N/m]
-    "damping": (3000.0, 3000.0),  # [N s/m]
-    "lever_arm": (2.0, 2.75),  # [m]
-}
 
 #: The steps :func:`reproduce_palli2022` reports to its ``progress`` callback, after the
 #: report's own (:data:`ridelab.report.REPORT_STEPS`).
@@ -84,6 +86,43 @@ REPRODUCE_STEPS = ("identification", "symbolic check", "paper's numbers")
 MASS_RANGE = (100.0, 10000.0)
 INERTIA_RANGE = (100.0, 20000.0)
 SEARCH_POINTS = 24
+
+MODES = ("bounce", "pitch")
+#: The two phasings of the rear road input of the steady rows, by their key.
+PHASINGS = {
+    "rear_phase_180": "the paper's 180° rear phase",
+    "wheelbase_delay": "the exact wheelbase delay",
+}
+
+#: The ridelab quantities the table's rows compare with, and their units.
+QUANTITIES: dict[str, str] = {
+    **{f"{axle}.spring_rate": "N/m" for axle in ("front", "rear")},
+    **{f"{axle}.damping": "N·s/m" for axle in ("front", "rear")},
+    **{f"{axle}.distance_to_cg": "m" for axle in ("front", "rear")},
+    **{
+        f"{prefix}.{mode}.{name}": unit
+        for mode in MODES
+        for prefix, name, unit in (
+            ("damped", "damped_frequency", "rad/s"),
+            ("damped", "real_part", "1/s"),
+            ("damped", "natural_frequency", "rad/s"),
+            ("damped", "damping_ratio", ""),
+            ("undamped", "node", "m/rad"),
+            ("free", "psd_peak", "rad/s"),
+        )
+    },
+    "road.amplitude": "m",
+    "road.wavelength": "m",
+    "road.speed": "km/h",
+    "road.period": "s",
+    "road.frequency": "rad/s",
+    "road.rear_lag": "rad",
+    **{
+        f"steady.{phasing}.body.{mode}": unit
+        for phasing in PHASINGS
+        for mode, unit in (("bounce", "m"), ("pitch", "rad"))
+    },
+}
 
 
 @dataclass(frozen=True)
@@ -144,19 +183,6 @@ class ReproductionRow:
 
 
 @dataclass(frozen=True)
-class MatrixCheck:
-    """One matrix of the paper's Eq. 8 against Lagrange's method."""
-
-    name: str
-    paper: str
-    derived: str
-    agrees: bool
-    difference: str
-    paper_line: str = ""
-    derived_line: str = ""
-
-
-@dataclass(frozen=True)
 class _IdentificationRow:
     name: str
     estimate: float
@@ -192,6 +218,8 @@ class Reproduction:
         The preset's report (the paper's road, also with its 180° rear phase).
     captions
         Captions of :meth:`figures_dict`.
+    tolerance
+        Relative difference [-] within which a number agrees, unless its row says.
     """
 
     paper: str
@@ -206,6 +234,7 @@ class Reproduction:
     frequency_pairs: dict[str, FrequencyPairCheck]
     report: ReportData
     captions: dict[str, str] = field(default_factory=dict)
+    tolerance: float = 0.01
 
     def count(self, status: str) -> int:
         """Return how many rows have ``status``."""
@@ -221,8 +250,6 @@ class Reproduction:
     @property
     def identification_rows(self) -> tuple[_IdentificationRow, ...]:
         """The fitted m and J with their standard errors and bounds."""
-        from ..models._vehicle import unit_of
-
         fit = self.identification
         return tuple(
             _IdentificationRow(
@@ -253,7 +280,7 @@ class Reproduction:
             "title": self.title,
             "citation": self.citation,
             "preset": self.preset,
-            "tolerance": TOLERANCE,
+            "tolerance": self.tolerance,
             "counts": {"agrees": self.count("agrees"), "differs": self.count("differs")},
             "rows": [row.to_dict() for row in self.rows],
             "identification": fit.to_dict(),
@@ -274,7 +301,7 @@ class Reproduction:
 
     def to_dataframe(self) -> Any:
         """Return the rows as a :class:`pandas.DataFrame` (``reproduction.csv``)."""
-        import pandas as pd
+        import pandas as pd  # pandas only for this export, as in ridelab's other results
 
         return pd.DataFrame([row.to_dict() for row in self.rows])
 
@@ -288,182 +315,125 @@ class Reproduction:
         return {"coupling_bound": _coupling_figure(self)}
 
 
-def _relative(ours: float, printed: float) -> float:
-    return (ours - printed) / abs(printed)
+# --- ridelab's side, computed once --------------------------------------------------------
 
 
-def _g(value: float, digits: int = 5) -> str:
-    return f"{value:.{digits}g}"
+@dataclass(frozen=True, eq=False)
+class Evidence:
+    """Everything ridelab computes for the reproduction, once, for the rules and reasons.
+
+    Attributes
+    ----------
+    table
+        The paper's numbers.
+    data
+        The preset's report (modes, free responses, the road's steady state).
+    params
+        The preset's parameters [SI], by dotted name.
+    K, C
+        The model's stiffness and damping matrices, ``(2, 2)``.
+    damped, undamped
+        The model's damped and undamped modes, by label.
+    free_peaks
+        ``{mode: PSD peaks [rad/s]}`` of the free response from that mode's shape.
+    ours
+        ridelab's value of each quantity of :data:`QUANTITIES`, in its unit.
+    pairs
+        The coupling-bound check of each printed pair of frequencies, by its label.
+    invariant
+        The printed eigenvalues against ``tr(K^-1 C)``.
+    equations
+        The symbolic derivation and the paper's Eq. 8 checked against it.
+    searches
+        ``{phasing: {"mass", "inertia", "bounce", "pitch"}}``: the steady amplitudes over
+        a grid of (m, J) [kg, kg m², m, rad].
+    """
+
+    table: PaperTable
+    data: ReportData
+    params: Mapping[str, float]
+    K: np.ndarray
+    C: np.ndarray
+    damped: Mapping[str, Any]
+    undamped: Mapping[str, Any]
+    free_peaks: Mapping[str, tuple[float, ...]]
+    ours: Mapping[str, float]
+    pairs: Mapping[str, FrequencyPairCheck]
+    invariant: InverseSumCheck
+    equations: Equations
+    searches: Mapping[str, Mapping[str, np.ndarray]]
+
+    def pair_of(self, row: PrintedRow) -> FrequencyPairCheck:
+        """Return the coupling-bound check of the printed pair ``row`` is part of."""
+        pair = next(p for p in self.table.frequency_pairs if row.id in p.rows)
+        return self.pairs[self.table.pair_name(pair)]
 
 
-class _Rows:
-    """Collects rows; a numeric row's status follows from its relative difference."""
-
-    def __init__(self) -> None:
-        self.rows: list[ReproductionRow] = []
-
-    def number(
-        self,
-        row_id: str,
-        quantity: str,
-        where: str,
-        published_text: str,
-        unit: str,
-        published: float,
-        ours: float,
-        reason: str | Callable[[], str],
-        *,
-        tolerance: float = TOLERANCE,
-        note: str = "",
-        digits: int = 5,
-    ) -> None:
-        relative = _relative(ours, published)
-        agrees = abs(relative) <= tolerance
-        text = reason() if callable(reason) else reason
-        self.rows.append(
-            ReproductionRow(
-                row_id,
-                quantity,
-                where,
-                published_text,
-                unit,
-                published,
-                ours,
-                _g(ours, digits),
-                relative,
-                "agrees" if agrees else "differs",
-                note if agrees else text,
-            )
-        )
-
-    def expression(
-        self,
-        row_id: str,
-        quantity: str,
-        where: str,
-        published_text: str,
-        ours_text: str,
-        agrees: bool,
-        reason: str,
-        *,
-        note: str = "",
-    ) -> None:
-        self.rows.append(
-            ReproductionRow(
-                row_id,
-                quantity,
-                where,
-                published_text,
-                "",
-                None,
-                None,
-                ours_text,
-                None,
-                "agrees" if agrees else "differs",
-                note if agrees else reason,
-            )
-        )
+def _half_unit(text: str) -> float:
+    """Return half a unit of the last digit of the number ``text`` starts with."""
+    match = re.match(r"\s*[-+]?\d+(?:\.(\d+))?", text)
+    if match is None:
+        raise ValueError(f"{text!r} does not start with a number")
+    return float(f"5e-{len(match.group(1) or '') + 1}")
 
 
-def _symbolic(vehicle: Any) -> tuple[tuple[MatrixCheck, ...], dict[str, Any], str]:
-    """Return Eq. 8 against Lagrange's method, and the energies of Eqs. 2-3 checked."""
-    import sympy as sp
-
-    from ..symbolic._derive import derive
-
-    derivation = derive(vehicle)
-    m, J, k1, k2, c1, c2, l1, l2 = sp.symbols("m J k1 k2 c1 c2 l1 l2")
-    by_name = {
-        "body.mass": m,
-        "body.pitch_inertia": J,
-        "front.spring_rate": k1,
-        "rear.spring_rate": k2,
-        "front.damping": c1,
-        "rear.damping": c2,
-        "front.distance_to_cg": l1,
-        "rear.distance_to_cg": l2,
+def _free_peaks(data: ReportData) -> dict[str, tuple[float, ...]]:
+    """Return the PSD peaks [rad/s] of each mode's coordinate in the free response from it."""
+    return {
+        mode: tuple(2 * np.pi * f for f in data.free[i].peaks_hz[f"body.{mode}"])
+        for i, mode in enumerate(MODES)
     }
-    rename = {p.symbol: by_name[p.name] for p in derivation.parameters}
-    derived = {name: sp.Matrix(M.subs(rename)) for name, M in derivation.matrices.items()}
-    symbols = ", ".join(f"{p.symbol} = {by_name[p.name]}" for p in derivation.parameters)
-    # Eq. 8 as printed (x = bounce, theta = pitch, y1, y2 the front and rear road inputs)
-    paper = {
-        "M": sp.Matrix([[m, 0], [0, J]]),
-        "C": sp.Matrix(
-            [[c1 + c2, l2 * c2 - l1 * c1], [l2 * c2 - l1 * c1, l2**2 * c2 - l1**2 * c1]]
-        ),
-        "K": sp.Matrix(
-            [[k1 + k2, k2 * l2 - k1 * l1], [k2 * l2 - k1 * l1, l1**2 * k1 - l2**2 * k2]]
-        ),
-        "Kr": sp.Matrix([[k1, k2], [-k1 * l1, k2 * l2]]),
-        "Cr": sp.Matrix([[c1, c2], [-c1 * l1, c2 * l2]]),
+
+
+def _ridelab_values(
+    data: ReportData,
+    params: Mapping[str, float],
+    damped: Mapping[str, Any],
+    undamped: Mapping[str, Any],
+    free_peaks: Mapping[str, tuple[float, ...]],
+) -> dict[str, float]:
+    """Return ridelab's value of every quantity of :data:`QUANTITIES`."""
+    road, sine = data.road, parse_road(data.road.spec)
+    assert road.steady is not None and road.steady_rear_phase is not None
+    ours = {name: params[name] for name in QUANTITIES if name in params}
+    for mode in MODES:
+        found = free_peaks[mode]
+        ours |= {
+            f"damped.{mode}.damped_frequency": damped[mode].damped_frequency,
+            f"damped.{mode}.real_part": float(damped[mode].eigenvalue.real),
+            f"damped.{mode}.natural_frequency": damped[mode].natural_frequency,
+            f"damped.{mode}.damping_ratio": damped[mode].damping_ratio,
+            f"undamped.{mode}.node": float(undamped[mode].node),
+            # a coordinate's spectrum also carries the other, lighter-damped mode: the peak
+            # that belongs to this mode is the one nearest its damped frequency
+            f"free.{mode}.psd_peak": min(
+                found, key=lambda w: abs(w - damped[mode].damped_frequency)
+            ),
+        }
+    lags = input_lags(data.model)
+    ours |= {
+        "road.amplitude": sine.amplitude,
+        "road.wavelength": sine.wavelength,
+        "road.speed": road.speed * 3.6,
+        "road.period": sine.wavelength / road.speed,
+        "road.frequency": float(road.frequency or 0.0),
+        "road.rear_lag": float(road.input_phases[int(np.argmax(lags))]),
     }
-    checks = []
-    for name, printed in paper.items():
-        difference = sp.simplify(printed - derived[name])
-        wrong = [
-            f"{name}[{i + 1},{j + 1}]: printed {printed[i, j]}, Lagrange {derived[name][i, j]}"
-            for i in range(2)
-            for j in range(2)
-            if difference[i, j] != 0
-        ]
-        checks.append(
-            MatrixCheck(
-                name,
-                sp.pretty(printed, use_unicode=True),
-                sp.pretty(derived[name], use_unicode=True),
-                not wrong,
-                "; ".join(wrong) if wrong else "equal",
-                str(printed.tolist()),
-                str(derived[name].tolist()),
-            )
-        )
-    x, th, y1, y2, xd, thd, y1d, y2d = sp.symbols("x theta y1 y2 xdot thetadot y1dot y2dot")
-    # Eq. 2 as printed: both deflections with +l theta
-    U = (
-        sp.Rational(1, 2) * k1 * (y1 - x + l1 * th) ** 2
-        + sp.Rational(1, 2) * k2 * (y2 - x + l2 * th) ** 2
-    )
-    # Eq. 3 as printed: k2 in the rear term of the dissipation function
-    Q = (
-        sp.Rational(1, 2) * c1 * (y1d - xd + l1 * thd) ** 2
-        + sp.Rational(1, 2) * k2 * (y2d - xd + l2 * thd) ** 2
-    )
-    extra = {
-        "paper": paper,
-        "derived": derived,
-        "U_K": sp.hessian(U, (x, th)),
-        "Q_C": sp.hessian(Q, (xd, thd)),
-        "eq6": {  # the bounce row of Eq. 6 as printed: coefficients of x, theta and inputs
-            "C": [c1 + c2, l2 * c2 - l1 * c1],
-            "K": [k1 + k2, l2 * k2 - l1 * k1],
-            "Kr": [k1, k2],
-            "Cr": [c1, c2],
-        },
-        "eq7_K22": l1**2 * k1 + l2**2 * k2,  # Eq. 7 as printed: the pitch-pitch stiffness
-        "symbols": (m, J, k1, k2, c1, c2, l1, l2),
-        # the first row of Eq. 6 gives A/B = -(C12 s + K12) / (m s^2 + C11 s + K11)
-        "ratio_paper": lambda s: (
-            ((c2 * l2 - c1 * l1) * s + k2 * l2 - k1 * l1) / (m * s**2 + (c1 + c2) * s + k1 + k2)
-        ),
-        "ratio_derived": lambda s: (
-            -(derived["C"][0, 1] * s + derived["K"][0, 1])
-            / (derived["M"][0, 0] * s**2 + derived["C"][0, 0] * s + derived["K"][0, 0])
-        ),
-    }
-    return tuple(checks), extra, symbols
+    for phasing, steady in (
+        ("rear_phase_180", road.steady_rear_phase),
+        ("wheelbase_delay", road.steady),
+    ):
+        ours |= {f"steady.{phasing}.body.{m}": steady[f"body.{m}"][0] for m in MODES}
+    return ours
 
 
 def _amplitude_search(
-    vehicle: Any, omega: float, amplitude: float, phase_sets: dict[str, np.ndarray]
+    vehicle: Vehicle, omega: float, amplitude: float, phase_sets: dict[str, np.ndarray]
 ) -> dict[str, dict[str, np.ndarray]]:
     """Return the steady bounce and pitch amplitudes over a grid of (m, J), per phasing.
 
     The grid's responses are computed once; each phasing only weights them differently.
     """
-    from ..analysis._frequency import frequency_response_batch
-    from ..models._templates import build_model
-
     masses = np.geomspace(*MASS_RANGE, SEARCH_POINTS)
     inertias = np.geomspace(*INERTIA_RANGE, SEARCH_POINTS)
     models = [
@@ -485,35 +455,170 @@ def _amplitude_search(
     return searches
 
 
-def _steady_reason(
-    search: dict[str, np.ndarray], which: str, printed: float, ours: float, phasing: str
-) -> str:
-    other = "pitch" if which == "bounce" else "bounce"
-    printed_other = PALLI2022[f"{other}_amplitude"]
-    misfit = np.maximum(
-        np.abs(search[which] / printed - 1), np.abs(search[other] / printed_other - 1)
+def _evidence(
+    table: PaperTable, data: ReportData, vehicle: Vehicle, equations: Equations
+) -> Evidence:
+    """Compute ridelab's side of every row: the quantities and the reasons' evidence."""
+    model = data.model
+    K, C = np.asarray(model.K), np.asarray(model.C)
+    params = vehicle.parameters()
+    damped = {mode.label: mode for mode in data.modes.modes}
+    undamped = {mode.label: mode for mode in data.modes.undamped}
+    free_peaks = _free_peaks(data)
+    ours = _ridelab_values(data, params, damped, undamped, free_peaks)
+    pairs = {
+        table.pair_name(p): check_frequency_pair(K, *(table.value(r) for r in p.rows))
+        for p in table.frequency_pairs
+    }
+    printed = [table.eigenvalue(e.mode) for e in table.eigenvalues]
+    half_units = [
+        [_half_unit(table.row(e.real).printed), _half_unit(table.row(e.imaginary).printed)]
+        for e in table.eigenvalues
+    ]
+    lags = input_lags(model)
+    phases = {
+        "rear_phase_180": np.where(lags > 0, np.pi, 0.0),
+        "wheelbase_delay": np.asarray(data.road.input_phases),
+    }
+    return Evidence(
+        table=table,
+        data=data,
+        params=MappingProxyType(params),
+        K=K,
+        C=C,
+        damped=MappingProxyType(damped),
+        undamped=MappingProxyType(undamped),
+        free_peaks=MappingProxyType(free_peaks),
+        ours=MappingProxyType(ours),
+        pairs=MappingProxyType(pairs),
+        invariant=check_inverse_eigenvalue_sum(K, C, printed, half_units),
+        equations=equations,
+        searches=MappingProxyType(
+            _amplitude_search(vehicle, ours["road.frequency"], ours["road.amplitude"], phases)
+        ),
     )
-    best = np.unravel_index(np.argmin(misfit), misfit.shape)
-    unit = "m" if which == "bounce" else "rad"
-    lo, hi = float(search[which].min()), float(search[which].max())
-    reach = (
-        f"over m = {MASS_RANGE[0]:g} to {MASS_RANGE[1]:g} kg and J = {INERTIA_RANGE[0]:g} to "
-        f"{INERTIA_RANGE[1]:g} kg·m² it spans {_g(lo, 3)} to {_g(hi, 3)} {unit}"
-    )
-    verdict = "so no mass and inertia give it" if not lo <= printed <= hi else "so it is reachable"
+
+
+# --- the reasons: each computes why a row differs from ridelab's --------------------------
+
+
+def _g(value: float, digits: int = 5) -> str:
+    return f"{value:.{digits}g}"
+
+
+def _number(row: PrintedRow) -> int:
+    """Return the mode number (1 bounce, 2 pitch) of a row about one mode."""
+    if row.mode is None:
+        raise ValueError(f"row {row.id!r} needs a mode for its reason")
+    return MODES.index(row.mode) + 1
+
+
+def _printed_wn_zeta(ev: Evidence, mode: str) -> tuple[complex, float, float]:
+    lam = ev.table.eigenvalue(mode)
+    return lam, abs(lam), -lam.real / abs(lam)
+
+
+def inverse_sum_reason(row: PrintedRow, ev: Evidence) -> str:
+    """Show that no mass matrix gives the printed eigenvalues: ``-sum 1/lambda != tr(K^-1 C)``."""
+    check = ev.invariant
     return (
-        f"|H(jω)|·A at 17.453 rad/s with {phasing} is {_g(ours, 4)} {unit} for the fitted m, J; "
-        f"{reach}, {verdict}; but the closest any (m, J) there comes to both printed amplitudes "
-        f"(4 mm and 1.6e-3 rad) is {100 * float(misfit[best]):.0f} % off (m = "
-        f"{search['mass'][best[0]]:.0f} kg, J = {search['inertia'][best[1]]:.0f} kg·m²)."
+        f"for any m and J the eigenvalues satisfy -Σ 1/λ = tr(K⁻¹C) = {check.model:.5f} s "
+        f"(Table 2), but the printed Eqs. 9-10 give {check.printed:.5f} s "
+        f"({check.low:.5f}-{check.high:.5f} s over the rounding of their digits): no "
+        "mass and inertia give all four printed numbers, and the least-squares fit leaves this "
+        "one off."
     )
 
 
-def _free_spectrum_peak(eigenvalue: complex) -> float:
+def natural_frequency_reason(row: PrintedRow, ev: Evidence, prefix: str = "") -> str:
+    """Set a printed ``wn`` against its own eigenvalue and the coupling bound of its pair."""
+    n, value, check = _number(row), row.value, ev.pair_of(row)
+    lam, wn, _ = _printed_wn_zeta(ev, str(row.mode))
+    parts = [prefix] if prefix else []
+    parts.append(
+        f"its own eigenvalue gives ωn{n} = |λ| = √({abs(lam.real)}² + {lam.imag}²) = "
+        f"{wn:.4f} rad/s, not {value}"
+    )
+    if value is not None and value < lam.imag:
+        parts.append(
+            f"{value} is below its own damped frequency ωd{n} = {lam.imag} rad/s, impossible "
+            "since ωd = ωn √(1 - ζ²) ≤ ωn"
+        )
+    parts.append(
+        f"read as the undamped frequencies of K φ = ω² M φ, the pair's ratio "
+        f"{check.ratio:.4f} is below the coupling bound √((1 + κ)/(1 - κ)) = "
+        f"{check.bound:.4f} (κ = {check.kappa:.4f} from Table 2's stiffnesses and lever "
+        "arms), which every m, J > 0 obey"
+    )
+    ours = ev.undamped[str(row.mode)].frequency
+    return "; ".join(parts) + f". ridelab's undamped frequency: {ours:.4f} rad/s."
+
+
+def natural_frequency_printed_twice_reason(row: PrintedRow, ev: Evidence) -> str:
+    """Explain as :func:`natural_frequency_reason`, after the paper's other value of ``wn``."""
+    n = _number(row)
+    twice = (
+        f"the paper prints two values for ωn{n}, {ev.table.value(f's31.wn{n}')} after Eq. 10 "
+        f"and {row.value} in Eq. 11"
+    )
+    return natural_frequency_reason(row, ev, twice)
+
+
+def damping_ratio_reason(row: PrintedRow, ev: Evidence) -> str:
+    """Set a printed ``zeta`` against its own eigenvalue and its own ``wn``."""
+    n, value = _number(row), float(row.value or 0.0)
+    lam, wn, zeta = _printed_wn_zeta(ev, str(row.mode))
+    own_wn = ev.table.value(f"s31.wn{n}")
+    return (
+        f"its own eigenvalue gives ζ{n} = -Re λ / |λ| = {abs(lam.real)} / {wn:.4f} = "
+        f"{zeta:.4f}; with its own ωn{n} = {own_wn}, ζ{n} ωn{n} = {value * own_wn:.4f}, not "
+        f"the {abs(lam.real)} of Eq. 10."
+    )
+
+
+def mode_ratio_reason(row: PrintedRow, ev: Evidence) -> str:
+    """Show that the printed mode shapes need two different ``J/m`` (M-orthogonality a third)."""
+    r1, r2 = ev.table.value("s31.ratio1"), ev.table.value("s31.ratio2")
+    k11, k12, k22 = float(ev.K[0, 0]), float(ev.K[0, 1]), float(ev.K[1, 1])
+    J_m = ev.params["body.pitch_inertia"] / ev.params["body.mass"]
+    bounce, pitch = ev.undamped["bounce"].node, ev.undamped["pitch"].node
+    return (
+        f"a mode with x/θ = r needs J/m = r (k12 r + k22) / (k11 r + k12) whatever its "
+        f"frequency (k11 = {k11:.6g}, k12 = {k12:.6g}, k22 = {k22:.6g}): {r1} needs "
+        f"{mode_ratio_inertia_ratio(ev.K, r1):.4f} m², {r2} needs "
+        f"{mode_ratio_inertia_ratio(ev.K, r2):.4f} m², and M-orthogonality r1 r2 = -J/m needs "
+        f"{-r1 * r2:.4f} m²: no single m and J have both printed shapes (the preset's J/m = "
+        f"{J_m:.4f} m², its undamped shapes {bounce:.4f} and {pitch:.4f} m/rad, the nodes)."
+    )
+
+
+def initial_state_reason(row: PrintedRow, ev: Evidence) -> str:
+    """Show that a printed initial state is not the printed eigenvector, nor a vehicle's mode."""
+    x0, th0 = row.vector or (0.0, 1.0)
+    ratio = x0 / th0
+    needs = mode_ratio_inertia_ratio(ev.K, ratio)
+    eigenvector = ev.table.value(f"s31.ratio{_number(row)}")
+    node = ev.undamped[str(row.mode)].node
+    return (
+        f"as printed, (x, θ) = ({x0:g}, {th0:g}) has x/θ = {ratio:.4f} m, not the "
+        f"eigenvector (A, B) = ({eigenvector}, 1) of Sec. 3.1; a mode with x/θ = {ratio:.4f} "
+        f"would need J/m = {needs:.4f} m²"
+        + (" < 0, which no vehicle has" if needs < 0 else "")
+        + f" (ridelab starts from its undamped {row.mode} shape, x/θ = {node:.4f} m)."
+    )
+
+
+def free_spectrum_peak(eigenvalue: complex) -> float:
     """Return the frequency [rad/s] where a one-mode free response from rest peaks.
 
     ``x(t)`` released at rest from ``x0`` has ``X(s) = x0 (s + 2 sigma) / (s^2 + 2 sigma s
-    + wn^2)`` with ``sigma = -Re(lambda)`` and ``wn = |lambda|``.
+    + wn^2)`` with ``sigma = -Re(lambda)`` and ``wn = |lambda|``; its ``|X(j w)|^2`` is
+    searched on a grid of 400001 points up to ``4 |lambda|``.
+
+    Examples
+    --------
+    >>> round(free_spectrum_peak(complex(-0.01, 1.0)), 3)  # light damping: at wn
+    1.0
     """
     sigma, wn2 = -eigenvalue.real, abs(eigenvalue) ** 2
     w = np.linspace(0.0, 4.0 * abs(eigenvalue), 400001)
@@ -521,9 +626,275 @@ def _free_spectrum_peak(eigenvalue: complex) -> float:
     return float(w[np.argmax(power)])
 
 
-def _coupling_figure(reproduction: Reproduction) -> Any:
-    from matplotlib.figure import Figure
+def psd_peak_reason(row: PrintedRow, ev: Evidence) -> str:
+    """Show that a heavily damped free response's spectral peak is not a natural frequency."""
+    n, mode = _number(row), str(row.mode)
+    lam, wn, zeta = _printed_wn_zeta(ev, mode)
+    matched = dict.fromkeys(
+        r.value for r in ev.table.rows if r.compare == f"damped.{mode}.natural_frequency"
+    )
+    found, peak = ev.free_peaks[mode], ev.ours[str(row.compare)]
+    coordinate, duration = f"body.{mode}", ev.data.free[n - 1].time[-1]
+    return (
+        f"the spectrum of a free response from rest of one mode with the paper's own "
+        f"eigenvalue {lam.real} ± {lam.imag}j peaks at {free_spectrum_peak(lam):.3f} rad/s "
+        f"(|X(jω)|², X(s) = (s + 2σ) / (s² + 2σ s + ωn²)), below its ωd = "
+        f"{lam.imag} and |λ| = {wn:.3f} rad/s: with ζ = {zeta:.3f} a spectral peak is not a "
+        f"natural frequency: {row.value} rad/s confirms none of the ωn{n} it is said to match "
+        f"({', '.join(str(v) for v in matched)} rad/s); ridelab's {duration:.0f} s free "
+        f"response from its undamped {mode} shape has {coordinate} peaks at "
+        f"{', '.join(f'{w:.3f}' for w in found)} rad/s, {peak:.3f} nearest the mode's ωd = "
+        f"{ev.damped[mode].damped_frequency:.3f} rad/s."
+    )
 
+
+def phase_formula_reason(row: PrintedRow, ev: Evidence) -> str:
+    """Show that the printed phase formula gives neither the printed value nor a phase."""
+    l1, l2 = ev.params["front.distance_to_cg"], ev.params["rear.distance_to_cg"]
+    speed, lag = ev.data.road.speed, ev.ours["road.rear_lag"]
+    wavelength = ev.table.value("s32.lambda")
+    return (
+        f"(l1/l2)·2·3.14 = {l1:g}/{l2:g}·6.28 = {l1 / l2 * 2 * 3.14:.4f}, not {row.value} (the "
+        f"forcing frequency, repeated), and a phase is not in rad/s; the rear tyre meets the "
+        f"road (l1 + l2)/V = {(l1 + l2) / speed:.4f} s later, a lag of 2π (l1 + l2)/λ = "
+        f"{lag:.4f} rad ({np.degrees(lag):.1f}°, {(l1 + l2) / wavelength:.2f} of a wavelength)."
+    )
+
+
+def half_wavelength_lag_reason(row: PrintedRow, ev: Evidence) -> str:
+    """Show that a 180° rear lag needs a wavelength the paper's road does not have."""
+    wheelbase = ev.params["front.distance_to_cg"] + ev.params["rear.distance_to_cg"]
+    wavelength, lag = ev.table.value("s32.lambda"), ev.ours["road.rear_lag"]
+    return (
+        f"a 180° lag needs a wheelbase of an odd number of half wavelengths, λ = 2 (l1 + l2) / "
+        f"(2n + 1) = {2 * wheelbase:.3g}, {2 * wheelbase / 3:.4g}, {2 * wheelbase / 5:.4g} m "
+        f"..., not {wavelength:g} m; with {wavelength:g} m the exact lag is {lag:.4f} rad, "
+        "nearly in phase. ridelab shows both (the report's road section)."
+    )
+
+
+def steady_amplitude_reason(row: PrintedRow, ev: Evidence) -> str:
+    """Show how close any (m, J) comes to both printed steady amplitudes with one phasing."""
+    phasing = str(row.compare).split(".")[1]
+    search, which = ev.searches[phasing], str(row.mode)
+    other = "pitch" if which == "bounce" else "bounce"
+    printed = float(row.value or 0.0)
+    printed_other = next(
+        float(r.value or 0.0)
+        for r in ev.table.rows
+        if r.compare == f"steady.{phasing}.body.{other}"
+    )
+    misfit = np.maximum(
+        np.abs(search[which] / printed - 1), np.abs(search[other] / printed_other - 1)
+    )
+    best = np.unravel_index(np.argmin(misfit), misfit.shape)
+    unit, ours = QUANTITIES[str(row.compare)], ev.ours[str(row.compare)]
+    lo, hi = float(search[which].min()), float(search[which].max())
+    reach = (
+        f"over m = {MASS_RANGE[0]:g} to {MASS_RANGE[1]:g} kg and J = {INERTIA_RANGE[0]:g} to "
+        f"{INERTIA_RANGE[1]:g} kg·m² it spans {_g(lo, 3)} to {_g(hi, 3)} {unit}"
+    )
+    verdict = "so no mass and inertia give it" if not lo <= printed <= hi else "so it is reachable"
+    return (
+        f"|H(jω)|·A at 17.453 rad/s with {PHASINGS[phasing]} is {_g(ours, 4)} {unit} for the "
+        f"fitted m, J; {reach}, {verdict}; but the closest any (m, J) there comes to both "
+        f"printed amplitudes (4 mm and 1.6e-3 rad) is {100 * float(misfit[best]):.0f} % off "
+        f"(m = {search['mass'][best[0]]:.0f} kg, J = {search['inertia'][best[1]]:.0f} kg·m²)."
+    )
+
+
+def _on_equations(reason: Callable[[PrintedRow, Equations], str]) -> Callable[..., str]:
+    def on_evidence(row: PrintedRow, ev: Evidence) -> str:
+        return reason(row, ev.equations)
+
+    on_evidence.__doc__ = reason.__doc__
+    return on_evidence
+
+
+#: The reason functions a row may name: ``(row, evidence) -> why it differs``.
+REASONS: dict[str, Callable[[PrintedRow, Evidence], str]] = {
+    **{name: _on_equations(reason) for name, reason in EQUATION_REASONS.items()},
+    "inverse_sum": inverse_sum_reason,
+    "natural_frequency": natural_frequency_reason,
+    "natural_frequency_printed_twice": natural_frequency_printed_twice_reason,
+    "damping_ratio": damping_ratio_reason,
+    "mode_ratio": mode_ratio_reason,
+    "initial_state": initial_state_reason,
+    "psd_peak": psd_peak_reason,
+    "phase_formula": phase_formula_reason,
+    "half_wavelength_lag": half_wavelength_lag_reason,
+    "steady_amplitude": steady_amplitude_reason,
+}
+
+
+# --- the notes: shown where a row agrees --------------------------------------------------
+
+
+def psd_peak_note(row: PrintedRow, ev: Evidence) -> str:
+    """Note the peak of the paper's own eigenvalue beside a reading that agrees."""
+    peak = free_spectrum_peak(ev.table.eigenvalue(str(row.mode)))
+    return (
+        "within the 2 digits read off the figure; the paper's own eigenvalue gives "
+        f"{peak:.3f} rad/s"
+    )
+
+
+def period_note(row: PrintedRow, ev: Evidence) -> str:
+    """Note the period of ridelab's road and the unit slip in the printed formula."""
+    speed = ev.data.road.speed
+    return (
+        f"λ/V = {ev.table.value('s32.lambda'):g} m / {speed:.4f} m/s = "
+        f"{ev.ours['road.period']:.5f} s; the printed 5/(50·1000) omits the /3600 of km/h to m/s"
+    )
+
+
+def forcing_frequency_note(row: PrintedRow, ev: Evidence) -> str:
+    """Note the forcing frequency of ridelab's road and the paper's arithmetic."""
+    period = ev.table.value("s32.T")
+    return (
+        f"2πV/λ = {ev.ours['road.frequency']:.4f} rad/s (the printed 2·3.14/{period} = "
+        f"{2 * 3.14 / period:.3f})"
+    )
+
+
+#: The note functions a row may name: ``(row, evidence) -> a note where it agrees``.
+NOTES: dict[str, Callable[[PrintedRow, Evidence], str]] = {
+    "psd_peak": psd_peak_note,
+    "period": period_note,
+    "forcing_frequency": forcing_frequency_note,
+}
+
+
+# --- the comparison rules, by a row's kind ------------------------------------------------
+
+
+def _explain(row: PrintedRow, ev: Evidence, agrees: bool) -> str:
+    """Return the row's note where it agrees, else its computed (or fixed) reason."""
+    if agrees:
+        return NOTES[row.note_from](row, ev) if row.note_from else row.note
+    return REASONS[row.reason](row, ev) if row.reason else row.reason_text
+
+
+def _numeric_row(
+    row: PrintedRow, ev: Evidence, published: float, published_text: str, tolerance: float
+) -> ReproductionRow:
+    ours = ev.ours[str(row.compare)]
+    relative = (ours - published) / abs(published)
+    agrees = abs(relative) <= tolerance
+    return ReproductionRow(
+        row.id,
+        row.quantity,
+        row.where,
+        published_text,
+        row.unit,
+        published,
+        ours,
+        _g(ours, row.digits),
+        relative,
+        "agrees" if agrees else "differs",
+        _explain(row, ev, agrees),
+    )
+
+
+def number_rule(row: PrintedRow, ev: Evidence) -> ReproductionRow:
+    """Compare a printed value with ridelab's, within the row's tolerance or the table's."""
+    tolerance = row.tolerance if row.tolerance is not None else ev.table.tolerance
+    return _numeric_row(row, ev, float(row.value or 0.0), row.printed, tolerance)
+
+
+def reading_rule(row: PrintedRow, ev: Evidence) -> ReproductionRow:
+    """Compare a value read off a figure, within half a unit of its last printed digit."""
+    value = float(row.value or 0.0)
+    tolerance = max(ev.table.tolerance, _half_unit(row.printed) / abs(value))
+    return _numeric_row(row, ev, value, row.printed, tolerance)
+
+
+def vector_ratio_rule(row: PrintedRow, ev: Evidence) -> ReproductionRow:
+    """Compare the ratio x/theta of a printed vector (x, theta) with ridelab's."""
+    x0, th0 = row.vector or (0.0, 1.0)
+    ratio = x0 / th0
+    text = f"{row.printed} (x/θ = {ratio:.4g})"
+    return _numeric_row(row, ev, ratio, text, ev.table.tolerance)
+
+
+def _expression_row(
+    row: PrintedRow, ev: Evidence, published_text: str, ridelab_text: str, agrees: bool
+) -> ReproductionRow:
+    return ReproductionRow(
+        row.id,
+        row.quantity,
+        row.where,
+        published_text,
+        "",
+        None,
+        None,
+        ridelab_text,
+        None,
+        "agrees" if agrees else "differs",
+        _explain(row, ev, agrees),
+    )
+
+
+def expression_rule(row: PrintedRow, ev: Evidence) -> ReproductionRow:
+    """Compare a printed equation with Lagrange's method, by the check the row names."""
+    verdict = EQUATION_CHECKS[str(row.compare)](row, ev.equations)
+    ridelab_text = verdict.ridelab_text if verdict.ridelab_text is not None else row.ridelab_text
+    return _expression_row(row, ev, row.printed, str(ridelab_text), verdict.agrees)
+
+
+def invariant_rule(row: PrintedRow, ev: Evidence) -> ReproductionRow:
+    """Compare ``-sum 1/lambda`` of the printed eigenvalues with ``tr(K^-1 C)`` (any m, J)."""
+    check = ev.invariant
+    printed = ", ".join(
+        f"{lam.real} ± {lam.imag}j"
+        for lam in (ev.table.eigenvalue(e.mode) for e in ev.table.eigenvalues)
+    )
+    text = f"{check.printed:.5f} s (from {printed})"
+    return _expression_row(row, ev, text, f"{check.model:.5f} s", check.consistent)
+
+
+#: The comparison rule of each kind of row (:data:`ridelab.report._paper_table.KINDS`).
+RULES: dict[str, Callable[[PrintedRow, Evidence], ReproductionRow]] = {
+    "number": number_rule,
+    "reading": reading_rule,
+    "vector_ratio": vector_ratio_rule,
+    "expression": expression_rule,
+    "invariant": invariant_rule,
+}
+
+
+@cache
+def palli2022_table() -> PaperTable:
+    """Return the numbers Palli et al. (2022) print, from ``data/palli2022.toml``.
+
+    Returns
+    -------
+    PaperTable
+        Validated against :data:`QUANTITIES`, the expression checks, :data:`REASONS` and
+        :data:`NOTES`.
+
+    Examples
+    --------
+    >>> table = palli2022_table()
+    >>> table.row("eq9.wd1").value, table.row("eq9.wd1").where
+    (3.516, 'Eq. 9')
+    """
+    return load_paper_table("palli2022", TABLE_SPEC)
+
+
+#: The names the table may use.
+TABLE_SPEC = TableSpec(
+    quantities=QUANTITIES,
+    checks=frozenset(EQUATION_CHECKS),
+    reasons=frozenset(REASONS),
+    notes=frozenset(NOTES),
+)
+
+
+def _coupling_figure(reproduction: Reproduction) -> Any:
+    from matplotlib.figure import Figure  # plotting only: matplotlib loads when drawn
+
+    table = palli2022_table()
     pairs = reproduction.frequency_pairs
     bound = next(iter(pairs.values())).bound
     figure = Figure(figsize=(7.0, 5.0), layout="constrained")
@@ -535,27 +906,35 @@ def _coupling_figure(reproduction: Reproduction) -> Any:
     ax.plot(w1, bound * w1, color="tab:green", label=f"coupling bound ω2 = {bound:.4f} ω1")
     ax.plot(w1, w1, color="0.6", linestyle=":", linewidth=0.8)
     data = reproduction.report
-    undamped = [m.frequency for m in data.modes.undamped]
-    damped = [m.natural_frequency for m in data.modes.modes]
+    markers = ("o", "s")
     points = [
-        (PALLI2022["natural_frequency"], "paper, Sec. 3.1 (4.0299, 5.4298)", "tab:red", "o"),
         (
-            PALLI2022["natural_frequency_eq11_12"],
-            "paper, Eqs. 11-12 (4.2099, 5.4298)",
+            tuple(table.value(r) for r in pair.rows),
+            f"paper, {table.pair_name(pair)}",
             "tab:red",
-            "s",
-        ),
+            markers[i % 2],
+        )
+        for i, pair in enumerate(table.frequency_pairs)
+    ]
+    points += [
         (
-            tuple(
-                abs(complex(s, w))
-                for s, w in zip(PALLI2022["real_part"], PALLI2022["damped_frequency"], strict=True)
-            ),
+            tuple(abs(table.eigenvalue(e.mode)) for e in table.eigenvalues),
             "|λ| of the paper's Eqs. 9-10",
             "tab:orange",
             "D",
         ),
-        (tuple(undamped), "ridelab, undamped K φ = ω² M φ", "tab:blue", "^"),
-        (tuple(damped), "ridelab, |λ| of the damped modes", "tab:purple", "v"),
+        (
+            tuple(m.frequency for m in data.modes.undamped),
+            "ridelab, undamped K φ = ω² M φ",
+            "tab:blue",
+            "^",
+        ),
+        (
+            tuple(m.natural_frequency for m in data.modes.modes),
+            "ridelab, |λ| of the damped modes",
+            "tab:purple",
+            "v",
+        ),
     ]
     for (a, b), label, colour, marker in points:
         ax.plot([a], [b], marker=marker, color=colour, linestyle="none", markersize=8, label=label)
@@ -571,6 +950,18 @@ def _coupling_figure(reproduction: Reproduction) -> Any:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
     return figure
+
+
+def _summary(table: PaperTable) -> str:
+    return (
+        "Every number the paper prints in Secs. 3.1-3.2 (and its Table 2 inputs) beside "
+        f"ridelab's for the preset {PRESET}: Table 2's springs, dampers and lever arms with "
+        "the mass and inertia the paper omits, fitted to its eigenvalues. A number agrees "
+        f"within {100 * table.tolerance:g} % (2 digits for values read off a figure, 10 % for "
+        "'nearly'); each that differs carries a reason computed from the model, the paper's "
+        "other numbers or its equations. ridelab's values below use the exact wheelbase delay "
+        "unless a row says otherwise."
+    )
 
 
 def reproduce_palli2022(
@@ -601,10 +992,8 @@ def reproduce_palli2022(
     -------
     Reproduction
     """
-    from ..design._identify import palli2022_mass_inertia
-    from ..roads._wheel_inputs import input_lags
-
     step = progress or (lambda name: None)
+    table = palli2022_table()
     data = report_data(
         PRESET,
         ROAD,
@@ -617,518 +1006,23 @@ def reproduce_palli2022(
         progress=progress,
     )
     step("identification")
-    fit = palli2022_mass_inertia()
+    fit: Identification = palli2022_mass_inertia()
     step("symbolic check")
     vehicle = load_vehicle(PRESET)
-    matrices, sym, symbols = _symbolic(vehicle)
+    equations = check_equations(table, vehicle)
     step("paper's numbers")
-
-    P = PALLI2022
-    model, modes = data.model, data.modes
-    K, C = np.asarray(model.K), np.asarray(model.C)
-    k11, k12, k22 = float(K[0, 0]), float(K[0, 1]), float(K[1, 1])
-    params = vehicle.parameters()
-    l1, l2 = params["front.distance_to_cg"], params["rear.distance_to_cg"]
-    k1, k2 = params["front.spring_rate"], params["rear.spring_rate"]
-    c1, c2 = params["front.damping"], params["rear.damping"]
-    m, J = params["body.mass"], params["body.pitch_inertia"]
-    damped = {mode.label: mode for mode in modes.modes}
-    undamped = {mode.label: mode for mode in modes.undamped}
-    bounce, pitch = damped["bounce"], damped["pitch"]
-    printed = [complex(s, w) for s, w in zip(P["real_part"], P["damped_frequency"], strict=True)]
-    printed_wn = [abs(v) for v in printed]
-    printed_zeta = [-v.real / abs(v) for v in printed]
-    pairs = {
-        "Sec. 3.1 (4.0299, 5.4298)": check_frequency_pair(K, *P["natural_frequency"]),
-        "Eqs. 11-12 (4.2099, 5.4298)": check_frequency_pair(K, *P["natural_frequency_eq11_12"]),
-    }
-    pair = pairs["Sec. 3.1 (4.0299, 5.4298)"]
-    pair11 = pairs["Eqs. 11-12 (4.2099, 5.4298)"]
-    invariant = check_inverse_eigenvalue_sum(K, C, printed, [[0.5e-4, 0.5e-3], [0.5e-4, 0.5e-3]])
-    ratio_J_m = [mode_ratio_inertia_ratio(K, r) for r in P["mode_ratio"]]
-    orthogonal_J_m = -P["mode_ratio"][0] * P["mode_ratio"][1]
-    rows = _Rows()
-
-    # Table 2 (Sec. 2): the inputs
-    for i, (axle, number) in enumerate((("front", "1"), ("rear", "2"))):
-        rows.number(
-            f"t2.k{number}",
-            f"{axle} axle stiffness k{number}",
-            "Table 2",
-            f"{P['stiffness'][i]} N/m",
-            "N/m",
-            P["stiffness"][i],
-            params[f"{axle}.spring_rate"],
-            "",
-            note="input (the preset is Table 2)",
-            digits=6,
-        )
-        rows.number(
-            f"t2.c{number}",
-            f"{axle} axle damping c{number}",
-            "Table 2",
-            f"{P['damping'][i]:g} Ns/m",
-            "N·s/m",
-            P["damping"][i],
-            params[f"{axle}.damping"],
-            "",
-            note="input",
-        )
-        rows.number(
-            f"t2.l{number}",
-            f"{axle} axle from the centre of mass l{number}",
-            "Table 2",
-            f"{P['lever_arm'][i]:g} m",
-            "m",
-            P["lever_arm"][i],
-            params[f"{axle}.distance_to_cg"],
-            "",
-            note="input",
-        )
-
-    # Eqs. 2-8 against Lagrange's method
-    U_K = sym["U_K"]
-    rows.expression(
-        "eq2.U",
-        "potential energy U",
-        "Eq. 2",
-        "U = 1/2 k1 (y1 - x + l1 θ)² + 1/2 k2 (y2 - x + l2 θ)²",
-        "U = 1/2 k_f (r_f - z + a θ)² + 1/2 k_r (r_r - z - b θ)²",
-        False,
-        f"its Hessian gives the bounce-pitch stiffness {U_K[0, 1]}, where Eq. 6 and Lagrange's "
-        f"method give {sym['derived']['K'][0, 1]}: the rear point moves x + l2 θ, so its "
-        "deflection is y2 - x - l2 θ.",
-    )
-    Q_C = sym["Q_C"]
-    rows.expression(
-        "eq3.Q",
-        "Rayleigh dissipation function",
-        "Eq. 3",
-        "Q = 1/2 c1 (ẏ1 - ẋ + l1 θ̇)² + 1/2 k2 (ẏ2 - ẋ + l2 θ̇)²",
-        "D = 1/2 c_f (ṙ_f - ż + a θ̇)² + 1/2 c_r (ṙ_r - ż - b θ̇)²",
-        False,
-        f"its Hessian gives the bounce damping {Q_C[0, 0]} where Lagrange's method gives "
-        f"{sym['derived']['C'][0, 0]}: the rear term carries the stiffness k2 for the damping c2 "
-        "(and the sign of l2 as in Eq. 2).",
-    )
-    import sympy as sp
-
-    eq6_ok = all(
-        sp.simplify(sp.Matrix([sym["eq6"][name]]) - sym["derived"][name][0, :]) == sp.zeros(1, 2)
-        for name in ("C", "K", "Kr", "Cr")
-    )
-    rows.expression(
-        "eq6",
-        "bounce equation of motion",
-        "Eq. 6",
-        "m ẍ + (c1 + c2) ẋ + (l2 c2 - l1 c1) θ̇ + (k1 + k2) x + (l2 k2 - l1 k1) θ"
-        " = k1 y1 + k2 y2 + c1 ẏ1 + c2 ẏ2",
-        "first rows of M, C, K, Kr, Cr (ridelab derive)",
-        eq6_ok,
-        "the printed bounce row differs from the first rows of the derived matrices.",
-        note="equal to the first rows of the derived C, K, Kr, Cr (their difference simplifies "
-        "to 0)",
-    )
-    eq7_ok = sp.simplify(sym["eq7_K22"] - sym["derived"]["K"][1, 1]) == 0
-    rows.expression(
-        "eq7.K22",
-        "pitch-pitch stiffness in the pitch equation",
-        "Eq. 7",
-        "(l1² k1 + l2² k2) θ",
-        str(sym["derived"]["K"][1, 1]),
-        eq7_ok,
-        "the printed coefficient differs from the derived K[2,2].",
-        note="equal to the derived K[2,2]; Eq. 8 prints it otherwise",
-    )
-    paper_K = np.array([[k1 + k2, k2 * l2 - k1 * l1], [k2 * l2 - k1 * l1, l1**2 * k1 - l2**2 * k2]])
-    paper_eigs = np.linalg.eigvals(
-        np.block(
-            [
-                [np.zeros((2, 2)), np.eye(2)],
-                [-np.diag([1 / m, 1 / J]) @ paper_K, -np.diag([1 / m, 1 / J]) @ C],
-            ]
-        )
-    )
-    for check in matrices:
-        if check.name == "K":
-            reason = (
-                f"{check.difference}. With Table 2 the printed K[2,2] = l1² k1 - l2² k2 = "
-                f"{paper_K[1, 1]:.6g} N·m/rad < 0, so det K = {np.linalg.det(paper_K):.4g} < 0: "
-                "the stiffness is indefinite and, for any m, J > 0, one eigenvalue is real and "
-                f"positive (with the preset's m, J: {max(paper_eigs.real):.4g} 1/s), an unstable "
-                "vehicle, not the stable eigenvalues the paper prints."
-            )
-        elif check.name == "C":
-            paper_C22 = l2**2 * c2 - l1**2 * c1
-            reason = (
-                f"{check.difference}. With Table 2 the printed C[2,2] is {paper_C22:.6g} N·m·s/rad "
-                f"where l1² c1 + l2² c2 = {l1**2 * c1 + l2**2 * c2:.6g}: a dissipation function "
-                "is a sum of squares, so every diagonal term is a sum."
-            )
-        else:
-            reason = check.difference
-        rows.expression(
-            f"eq8.{check.name}",
-            f"matrix {check.name} of the matrix equation",
-            "Eq. 8",
-            check.paper_line,
-            check.derived_line,
-            check.agrees,
-            reason,
-            note="equal to Lagrange's (ridelab derive)",
-        )
-    s = sp.Symbol("s")
-    ratio_quotient = sp.simplify(sym["ratio_paper"](s) / sym["ratio_derived"](s))
-    rows.expression(
-        "s31.ratio_formula",
-        "mode-shape ratio formula A/B",
-        "Sec. 3.1",
-        "A/B = ((c2 l2 - c1 l1) s + k2 l2 - k1 l1) / (m s² + (c1 + c2) s + k1 + k2)",
-        "A/B = -((c2 l2 - c1 l1) s + k2 l2 - k1 l1) / (m s² + (c1 + c2) s + k1 + k2)",
-        ratio_quotient == 1,
-        f"the first row of Eq. 6, (m s² + (c1 + c2) s + k1 + k2) A + ((c2 l2 - c1 l1) s + "
-        f"k2 l2 - k1 l1) B = 0, gives A/B with a minus sign: printed / derived = {ratio_quotient}.",
-    )
-
-    # Eqs. 9-10: the damped eigenvalues
-    fit_note = "within 1 %: the preset's m and J are fitted to Eqs. 9-10"
-    invariant_reason = (
-        f"for any m and J the eigenvalues satisfy -Σ 1/λ = tr(K⁻¹C) = {invariant.model:.5f} s "
-        f"(Table 2), but the printed Eqs. 9-10 give {invariant.printed:.5f} s "
-        f"({invariant.low:.5f}-{invariant.high:.5f} s over the rounding of their digits): no "
-        "mass and inertia give all four printed numbers, and the least-squares fit leaves this "
-        "one off."
-    )
-    for i, (label, mode) in enumerate((("bounce", bounce), ("pitch", pitch))):
-        n = i + 1
-        rows.number(
-            f"eq9.wd{n}",
-            f"damped frequency ωd{n} ({label})",
-            "Eq. 9",
-            f"{P['damped_frequency'][i]} rad/sec",
-            "rad/s",
-            P["damped_frequency"][i],
-            mode.damped_frequency,
-            invariant_reason,
-            note=fit_note,
-        )
-    for i, (label, mode) in enumerate((("bounce", bounce), ("pitch", pitch))):
-        n = i + 1
-        rows.number(
-            f"eq10.sigma{n}",
-            f"real part -ζ{n} ωn{n} ({label})",
-            "Eq. 10",
-            f"{P['real_part'][i]} rad/sec",
-            "1/s",
-            P["real_part"][i],
-            float(mode.eigenvalue.real),
-            invariant_reason,
-            note=fit_note,
-        )
-    rows.expression(
-        "eq9-10.invariant",
-        "-Σ 1/λ of the printed eigenvalues (for any m, J: tr(K⁻¹C))",
-        "Eqs. 9-10 vs Table 2",
-        f"{invariant.printed:.5f} s (from -1.4145 ± 3.516j, -6.7998 ± 7.366j)",
-        f"{invariant.model:.5f} s",
-        invariant.consistent,
-        invariant_reason,
-        note="the printed eigenvalues are consistent with Table 2 for some mass matrix",
-    )
-
-    # Sec. 3.1: natural frequencies, damping ratios, mode shapes
-    def wn_reason(
-        i: int, value: float, check: FrequencyPairCheck, prefix: str = ""
-    ) -> Callable[[], str]:
-        def text() -> str:
-            parts = [prefix] if prefix else []
-            parts += [
-                f"its own eigenvalue gives ωn{i + 1} = |λ| = √({abs(P['real_part'][i])}² + "
-                f"{P['damped_frequency'][i]}²) = {printed_wn[i]:.4f} rad/s, not {value}"
-            ]
-            if value < P["damped_frequency"][i]:
-                parts.append(
-                    f"{value} is below its own damped frequency ωd{i + 1} = "
-                    f"{P['damped_frequency'][i]} rad/s, impossible since ωd = ωn √(1 - ζ²) ≤ ωn"
-                )
-            parts.append(
-                f"read as the undamped frequencies of K φ = ω² M φ, the pair's ratio "
-                f"{check.ratio:.4f} is below the coupling bound √((1 + κ)/(1 - κ)) = "
-                f"{check.bound:.4f} (κ = {check.kappa:.4f} from Table 2's stiffnesses and lever "
-                "arms), which every m, J > 0 obey"
-            )
-            ours = undamped[("bounce", "pitch")[i]].frequency
-            return "; ".join(parts) + f". ridelab's undamped frequency: {ours:.4f} rad/s."
-
-        return text
-
-    modes_by_index = (bounce, pitch)
-    for i in range(2):
-        value = P["natural_frequency"][i]
-        rows.number(
-            f"s31.wn{i + 1}",
-            f"natural frequency ωn{i + 1} ({('bounce', 'pitch')[i]})",
-            "Sec. 3.1, after Eq. 10",
-            f"{value} rad/sec",
-            "rad/s",
-            value,
-            modes_by_index[i].natural_frequency,
-            wn_reason(i, value, pair),
-        )
-    for i in range(2):
-        value = P["damping_ratio"][i]
-        wn = P["natural_frequency"][i]
-        rows.number(
-            f"s31.zeta{i + 1}",
-            f"damping ratio ζ{i + 1} ({('bounce', 'pitch')[i]})",
-            "Sec. 3.1, after Eq. 10",
-            f"{value}",
-            "",
-            value,
-            modes_by_index[i].damping_ratio,
-            f"its own eigenvalue gives ζ{i + 1} = -Re λ / |λ| = {abs(P['real_part'][i])} / "
-            f"{printed_wn[i]:.4f} = {printed_zeta[i]:.4f}; with its own ωn{i + 1} = {wn}, "
-            f"ζ{i + 1} ωn{i + 1} = {value * wn:.4f}, not the {abs(P['real_part'][i])} of Eq. 10.",
-        )
-    for i in range(2):
-        value = P["mode_ratio"][i]
-        label = ("bounce", "pitch")[i]
-        rows.number(
-            f"s31.ratio{i + 1}",
-            f"mode-shape ratio A{i + 1}/B{i + 1} = x/θ ({label})",
-            "Sec. 3.1",
-            f"{value}",
-            "m/rad",
-            value,
-            float(undamped[label].node),
-            f"a mode with x/θ = r needs J/m = r (k12 r + k22) / (k11 r + k12) whatever its "
-            f"frequency (k11 = {k11:.6g}, k12 = {k12:.6g}, k22 = {k22:.6g}): {P['mode_ratio'][0]} "
-            f"needs {ratio_J_m[0]:.4f} m², {P['mode_ratio'][1]} needs {ratio_J_m[1]:.4f} m², and "
-            f"M-orthogonality r1 r2 = -J/m needs {orthogonal_J_m:.4f} m²: no single m and J have "
-            f"both printed shapes (the preset's J/m = {J / m:.4f} m², its undamped shapes "
-            f"{undamped['bounce'].node:.4f} and {undamped['pitch'].node:.4f} m/rad, the nodes).",
-        )
-    twice = (
-        f"the paper prints two values for ωn1, {P['natural_frequency'][0]} after Eq. 10 and "
-        f"{P['natural_frequency_eq11_12'][0]} in Eq. 11"
-    )
-    for i, eq in enumerate(("eq11", "eq12")):
-        value = P["natural_frequency_eq11_12"][i]
-        rows.number(
-            f"{eq}.wn{i + 1}",
-            f"natural frequency ωn{i + 1} from eig (Fig. 2)",
-            f"Eq. {11 + i}, Fig. 2",
-            f"{value} rad/s",
-            "rad/s",
-            value,
-            modes_by_index[i].natural_frequency,
-            wn_reason(i, value, pair11, twice if i == 0 else ""),
-        )
-
-    # Sec. 3.2: the Simulink runs
-    lags = input_lags(model)
-    for key, row_id, where, label, number in (
-        ("initial_state_bounce", "s32.ic1", "Sec. 3.2, integrator 3", "bounce", 0),
-        ("initial_state_pitch", "s32.ic2", "Sec. 3.2, integrator 1", "pitch", 1),
-    ):
-        x0, th0 = P[key]
-        ratio = x0 / th0
-        needs = mode_ratio_inertia_ratio(K, ratio)
-        eigvec = P["mode_ratio"][number]
-        rows.number(
-            row_id,
-            f"initial state of the {label} run, x/θ",
-            where,
-            f"[{x0:g}, {th0:g}]T (x/θ = {ratio:.4g})",
-            "m/rad",
-            ratio,
-            float(undamped[label].node),
-            f"as printed, (x, θ) = ({x0:g}, {th0:g}) has x/θ = {ratio:.4f} m, not the "
-            f"eigenvector (A, B) = ({eigvec}, 1) of Sec. 3.1; a mode with x/θ = {ratio:.4f} "
-            f"would need J/m = {needs:.4f} m²"
-            + (" < 0, which no vehicle has" if needs < 0 else "")
-            + f" (ridelab starts from its undamped {label} shape, x/θ = "
-            f"{undamped[label].node:.4f} m).",
-        )
-    for i, (label, coordinate) in enumerate((("bounce", "body.bounce"), ("pitch", "body.pitch"))):
-        free = data.free[i]
-        # a coordinate's spectrum also carries the other, lighter-damped mode: the peak that
-        # belongs to this mode is the one nearest its damped frequency
-        found = [2 * np.pi * f for f in free.peaks_hz[coordinate]]
-        peak = min(found, key=lambda w: abs(w - modes_by_index[i].damped_frequency))
-        listed = ", ".join(f"{w:.3f}" for w in found)
-        matched = (
-            f"{P['natural_frequency'][0]}, {P['natural_frequency_eq11_12'][0]}",
-            f"{P['natural_frequency'][1]}",
-        )
-        paper_peak = _free_spectrum_peak(printed[i])
-        rows.number(
-            f"fig{4 + i}.peak",
-            f"PSD peak of the {label} free response",
-            f"Sec. 3.2, Fig. {4 + i}",
-            f"{P['psd_peak'][i]} rad/s",
-            "rad/s",
-            P["psd_peak"][i],
-            peak,
-            f"the spectrum of a free response from rest of one mode with the paper's own "
-            f"eigenvalue {printed[i].real} ± {printed[i].imag}j peaks at {paper_peak:.3f} rad/s "
-            f"(|X(jω)|², X(s) = (s + 2σ) / (s² + 2σ s + ωn²)), below its ωd = "
-            f"{printed[i].imag} and |λ| = {printed_wn[i]:.3f} rad/s: with ζ = "
-            f"{printed_zeta[i]:.3f} a spectral peak is not a natural frequency: "
-            f"{P['psd_peak'][i]} rad/s confirms none of the ωn{i + 1} it is said to match "
-            f"({matched[i]} rad/s); ridelab's "
-            f"{free.time[-1]:.0f} s free response from its undamped {label} shape has {coordinate} "
-            f"peaks at {listed} rad/s, {peak:.3f} nearest the mode's ωd = "
-            f"{modes_by_index[i].damped_frequency:.3f} rad/s.",
-            tolerance=max(TOLERANCE, 0.05 / P["psd_peak"][i]),  # read to 2 digits off a figure
-            note=f"within the 2 digits read off the figure; the paper's own eigenvalue gives "
-            f"{paper_peak:.3f} rad/s",
-        )
-    road = data.road
-    omega = float(road.frequency or 0.0)
-    rows.number(
-        "s32.A",
-        "road amplitude A",
-        "Sec. 3.2",
-        "10 mm",
-        "m",
-        P["road_amplitude"],
-        0.01,
-        "",
-        note="input: Y1 = 0.01 sin 17.453t",
-    )
-    rows.number(
-        "s32.lambda",
-        "road wavelength λ",
-        "Sec. 3.2",
-        "5 m",
-        "m",
-        P["wavelength"],
-        5.0,
-        "",
-        note="input",
-    )
-    rows.number(
-        "s32.V",
-        "speed V",
-        "Sec. 3.2",
-        "50 km/hr",
-        "km/h",
-        P["speed_km_h"],
-        road.speed * 3.6,
-        "",
-        note="input",
-    )
-    period = P["wavelength"] / road.speed
-    rows.number(
-        "s32.T",
-        "period T = λ/V",
-        "Sec. 3.2",
-        "T = 5/(50*1000) = 0.36 S",
-        "s",
-        P["period"],
-        period,
-        "",
-        note=f"λ/V = 5 m / {road.speed:.4f} m/s = {period:.5f} s; the printed 5/(50·1000) "
-        "omits the /3600 of km/h to m/s",
-    )
-    rows.number(
-        "s32.omega",
-        "forcing frequency ω = 2π/T",
-        "Sec. 3.2",
-        "17.453 rad/s",
-        "rad/s",
-        P["omega"],
-        omega,
-        "",
-        note=f"2πV/λ = {omega:.4f} rad/s (the printed 2·3.14/0.36 = {2 * 3.14 / 0.36:.3f})",
-    )
-    exact_phase = float(road.input_phases[int(np.argmax(lags))])
-    phi_formula = l1 / l2 * 2 * 3.14
-    rows.number(
-        "s32.phi",
-        "phase ∅ of the rear input",
-        "Sec. 3.2",
-        "∅ = (l1/l2)·2·3.14 = 17.453 rad/s",
-        "rad",
-        P["phi"],
-        exact_phase,
-        f"(l1/l2)·2·3.14 = {l1:g}/{l2:g}·6.28 = {phi_formula:.4f}, not 17.453 (the forcing "
-        f"frequency, repeated), and a phase is not in rad/s; the rear tyre meets the road "
-        f"(l1 + l2)/V = {(l1 + l2) / road.speed:.4f} s later, a lag of 2π (l1 + l2)/λ = "
-        f"{exact_phase:.4f} rad ({np.degrees(exact_phase):.1f}°, {(l1 + l2) / P['wavelength']:.2f} "
-        "of a wavelength).",
-    )
-    rows.number(
-        "s32.Y2",
-        "rear input lag used, Y2 = 0.01 sin(17.453t - ∅)",
-        "Sec. 3.2",
-        "Y2 = 0.01 sin(17.453t - 3.14)",
-        "rad",
-        P["rear_phase"],
-        exact_phase,
-        f"a 180° lag needs a wheelbase of an odd number of half wavelengths, λ = 2 (l1 + l2) / "
-        f"(2n + 1) = {2 * (l1 + l2):.3g}, {2 * (l1 + l2) / 3:.4g}, {2 * (l1 + l2) / 5:.4g} m ..., "
-        f"not 5 m; with 5 m the exact lag is {exact_phase:.4f} rad, nearly in phase. ridelab "
-        "shows both (the report's road section).",
-    )
-    exact = np.asarray(road.input_phases)
-    explicit = np.where(lags > 0, np.pi, 0.0)
-    searches = _amplitude_search(
-        vehicle,
-        omega,
-        0.01,
-        {"the paper's 180° rear phase": explicit, "the exact wheelbase delay": exact},
-    )
-    assert road.steady is not None and road.steady_rear_phase is not None
-    for which, coordinate, text, unit in (
-        ("bounce", "body.bounce", "nearly 4 mm", "m"),
-        ("pitch", "body.pitch", "1.6x10^-3 rad", "rad"),
-    ):
-        printed_amplitude = P[f"{which}_amplitude"]
-        for suffix, phasing, steady in (
-            ("180", "the paper's 180° rear phase", road.steady_rear_phase),
-            ("delay", "the exact wheelbase delay", road.steady),
-        ):
-            ours = steady[coordinate][0]
-            rows.number(
-                f"s32.{which}_{suffix}",
-                f"steady {which} amplitude, with {phasing}",
-                "Sec. 3.2",
-                text,
-                unit,
-                printed_amplitude,
-                ours,
-                _steady_reason(searches[phasing], which, printed_amplitude, ours, phasing),
-                tolerance=0.1,  # "nearly": a reading off a scope
-                note="within 10 %",
-                digits=4,
-            )
-
+    evidence = _evidence(table, data, vehicle, equations)
     return Reproduction(
-        paper="palli2022",
-        title="Palli et al. (2022) reproduced",
-        citation=(
-            "S. Palli, A. Duppala, R. C. Sharma, L. V. V. Gopala Rao, Dynamic Simulation of "
-            "Automotive Vehicle Suspension Using MATLAB Simulink, Int. J. Vehicle Structures & "
-            "Systems 14(3), 310-314 (2022), doi:10.4273/ijvss.14.3.04."
-        ),
-        summary=(
-            "Every number the paper prints in Secs. 3.1-3.2 (and its Table 2 inputs) beside "
-            f"ridelab's for the preset {PRESET}: Table 2's springs, dampers and lever arms with "
-            "the mass and inertia the paper omits, fitted to its eigenvalues. A number agrees "
-            f"within {100 * TOLERANCE:g} % (2 digits for values read off a figure, 10 % for "
-            "'nearly'); "
-            "each that differs carries a reason computed from the model, the paper's other "
-            "numbers or its equations. ridelab's values below use the exact wheelbase delay "
-            "unless a row says otherwise."
-        ),
+        paper=table.paper,
+        title=table.title,
+        citation=table.citation,
+        summary=_summary(table),
         preset=PRESET,
-        rows=tuple(rows.rows),
+        rows=tuple(RULES[row.kind](row, evidence) for row in table.rows),
         identification=fit,
-        matrices=matrices,
-        symbols=symbols,
-        frequency_pairs=pairs,
+        matrices=tuple(evidence.equations.matrices.values()),
+        symbols=evidence.equations.derivation.text,
+        frequency_pairs=dict(evidence.pairs),
         report=data,
         captions={
             "coupling_bound": (
@@ -1137,4 +1031,5 @@ def reproduce_palli2022(
                 "pairs lie below it."
             )
         },
+        tolerance=table.tolerance,
     )
