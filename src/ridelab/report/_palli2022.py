@@ -70,6 +70,8 @@ __all__ = [
     "Reproduction",
     "ReproductionRow",
     "palli2022_table",
+    "printed_inverse_sum",
+    "printed_pairs",
     "reproduce_palli2022",
 ]
 
@@ -455,6 +457,49 @@ def _amplitude_search(
     return searches
 
 
+def printed_pairs(table: PaperTable, K: np.ndarray) -> dict[str, FrequencyPairCheck]:
+    """Return the coupling-bound check of each printed pair of frequencies, by its label.
+
+    Parameters
+    ----------
+    table
+        The paper's numbers.
+    K
+        The bounce-pitch stiffness matrix, ``(2, 2)``.
+
+    Returns
+    -------
+    dict
+        ``{label: FrequencyPairCheck}``, e.g. ``"Sec. 3.1 (4.0299, 5.4298)"``.
+    """
+    return {
+        table.pair_name(p): check_frequency_pair(K, *(table.value(r) for r in p.rows))
+        for p in table.frequency_pairs
+    }
+
+
+def printed_inverse_sum(table: PaperTable, K: np.ndarray, C: np.ndarray) -> InverseSumCheck:
+    """Check the printed eigenvalues against ``tr(K^-1 C)``, over the rounding of their digits.
+
+    Parameters
+    ----------
+    table
+        The paper's numbers; the rounding is half a unit of each printed last digit.
+    K, C
+        The stiffness and damping matrices, ``(n, n)``.
+
+    Returns
+    -------
+    InverseSumCheck
+    """
+    printed = [table.eigenvalue(e.mode) for e in table.eigenvalues]
+    half_units = [
+        [_half_unit(table.row(e.real).printed), _half_unit(table.row(e.imaginary).printed)]
+        for e in table.eigenvalues
+    ]
+    return check_inverse_eigenvalue_sum(K, C, printed, half_units)
+
+
 def _evidence(
     table: PaperTable, data: ReportData, vehicle: Vehicle, equations: Equations
 ) -> Evidence:
@@ -466,15 +511,6 @@ def _evidence(
     undamped = {mode.label: mode for mode in data.modes.undamped}
     free_peaks = _free_peaks(data)
     ours = _ridelab_values(data, params, damped, undamped, free_peaks)
-    pairs = {
-        table.pair_name(p): check_frequency_pair(K, *(table.value(r) for r in p.rows))
-        for p in table.frequency_pairs
-    }
-    printed = [table.eigenvalue(e.mode) for e in table.eigenvalues]
-    half_units = [
-        [_half_unit(table.row(e.real).printed), _half_unit(table.row(e.imaginary).printed)]
-        for e in table.eigenvalues
-    ]
     lags = input_lags(model)
     phases = {
         "rear_phase_180": np.where(lags > 0, np.pi, 0.0),
@@ -490,8 +526,8 @@ def _evidence(
         undamped=MappingProxyType(undamped),
         free_peaks=MappingProxyType(free_peaks),
         ours=MappingProxyType(ours),
-        pairs=MappingProxyType(pairs),
-        invariant=check_inverse_eigenvalue_sum(K, C, printed, half_units),
+        pairs=MappingProxyType(printed_pairs(table, K)),
+        invariant=printed_inverse_sum(table, K, C),
         equations=equations,
         searches=MappingProxyType(
             _amplitude_search(vehicle, ours["road.frequency"], ours["road.amplitude"], phases)
@@ -508,9 +544,7 @@ def _g(value: float, digits: int = 5) -> str:
 
 def _number(row: PrintedRow) -> int:
     """Return the mode number (1 bounce, 2 pitch) of a row about one mode."""
-    if row.mode is None:
-        raise ValueError(f"row {row.id!r} needs a mode for its reason")
-    return MODES.index(row.mode) + 1
+    return MODES.index(row.about()) + 1
 
 
 def _printed_wn_zeta(ev: Evidence, mode: str) -> tuple[complex, float, float]:
@@ -532,14 +566,14 @@ def inverse_sum_reason(row: PrintedRow, ev: Evidence) -> str:
 
 def natural_frequency_reason(row: PrintedRow, ev: Evidence, prefix: str = "") -> str:
     """Set a printed ``wn`` against its own eigenvalue and the coupling bound of its pair."""
-    n, value, check = _number(row), row.value, ev.pair_of(row)
-    lam, wn, _ = _printed_wn_zeta(ev, str(row.mode))
+    n, value, check = _number(row), row.number(), ev.pair_of(row)
+    lam, wn, _ = _printed_wn_zeta(ev, row.about())
     parts = [prefix] if prefix else []
     parts.append(
         f"its own eigenvalue gives ωn{n} = |λ| = √({abs(lam.real)}² + {lam.imag}²) = "
         f"{wn:.4f} rad/s, not {value}"
     )
-    if value is not None and value < lam.imag:
+    if value < lam.imag:
         parts.append(
             f"{value} is below its own damped frequency ωd{n} = {lam.imag} rad/s, impossible "
             "since ωd = ωn √(1 - ζ²) ≤ ωn"
@@ -550,7 +584,7 @@ def natural_frequency_reason(row: PrintedRow, ev: Evidence, prefix: str = "") ->
         f"{check.bound:.4f} (κ = {check.kappa:.4f} from Table 2's stiffnesses and lever "
         "arms), which every m, J > 0 obey"
     )
-    ours = ev.undamped[str(row.mode)].frequency
+    ours = ev.undamped[row.about()].frequency
     return "; ".join(parts) + f". ridelab's undamped frequency: {ours:.4f} rad/s."
 
 
@@ -559,15 +593,15 @@ def natural_frequency_printed_twice_reason(row: PrintedRow, ev: Evidence) -> str
     n = _number(row)
     twice = (
         f"the paper prints two values for ωn{n}, {ev.table.value(f's31.wn{n}')} after Eq. 10 "
-        f"and {row.value} in Eq. 11"
+        f"and {row.number()} in Eq. 11"
     )
     return natural_frequency_reason(row, ev, twice)
 
 
 def damping_ratio_reason(row: PrintedRow, ev: Evidence) -> str:
     """Set a printed ``zeta`` against its own eigenvalue and its own ``wn``."""
-    n, value = _number(row), float(row.value or 0.0)
-    lam, wn, zeta = _printed_wn_zeta(ev, str(row.mode))
+    n, value = _number(row), row.number()
+    lam, wn, zeta = _printed_wn_zeta(ev, row.about())
     own_wn = ev.table.value(f"s31.wn{n}")
     return (
         f"its own eigenvalue gives ζ{n} = -Re λ / |λ| = {abs(lam.real)} / {wn:.4f} = "
@@ -594,17 +628,17 @@ def mode_ratio_reason(row: PrintedRow, ev: Evidence) -> str:
 
 def initial_state_reason(row: PrintedRow, ev: Evidence) -> str:
     """Show that a printed initial state is not the printed eigenvector, nor a vehicle's mode."""
-    x0, th0 = row.vector or (0.0, 1.0)
+    x0, th0 = row.components()
     ratio = x0 / th0
     needs = mode_ratio_inertia_ratio(ev.K, ratio)
     eigenvector = ev.table.value(f"s31.ratio{_number(row)}")
-    node = ev.undamped[str(row.mode)].node
+    node = ev.undamped[row.about()].node
     return (
         f"as printed, (x, θ) = ({x0:g}, {th0:g}) has x/θ = {ratio:.4f} m, not the "
         f"eigenvector (A, B) = ({eigenvector}, 1) of Sec. 3.1; a mode with x/θ = {ratio:.4f} "
         f"would need J/m = {needs:.4f} m²"
         + (" < 0, which no vehicle has" if needs < 0 else "")
-        + f" (ridelab starts from its undamped {row.mode} shape, x/θ = {node:.4f} m)."
+        + f" (ridelab starts from its undamped {row.about()} shape, x/θ = {node:.4f} m)."
     )
 
 
@@ -628,7 +662,7 @@ def free_spectrum_peak(eigenvalue: complex) -> float:
 
 def psd_peak_reason(row: PrintedRow, ev: Evidence) -> str:
     """Show that a heavily damped free response's spectral peak is not a natural frequency."""
-    n, mode = _number(row), str(row.mode)
+    n, mode = _number(row), row.about()
     lam, wn, zeta = _printed_wn_zeta(ev, mode)
     matched = dict.fromkeys(
         r.value for r in ev.table.rows if r.compare == f"damped.{mode}.natural_frequency"
@@ -640,7 +674,7 @@ def psd_peak_reason(row: PrintedRow, ev: Evidence) -> str:
         f"eigenvalue {lam.real} ± {lam.imag}j peaks at {free_spectrum_peak(lam):.3f} rad/s "
         f"(|X(jω)|², X(s) = (s + 2σ) / (s² + 2σ s + ωn²)), below its ωd = "
         f"{lam.imag} and |λ| = {wn:.3f} rad/s: with ζ = {zeta:.3f} a spectral peak is not a "
-        f"natural frequency: {row.value} rad/s confirms none of the ωn{n} it is said to match "
+        f"natural frequency: {row.number()} rad/s confirms none of the ωn{n} it is said to match "
         f"({', '.join(str(v) for v in matched)} rad/s); ridelab's {duration:.0f} s free "
         f"response from its undamped {mode} shape has {coordinate} peaks at "
         f"{', '.join(f'{w:.3f}' for w in found)} rad/s, {peak:.3f} nearest the mode's ωd = "
@@ -654,7 +688,7 @@ def phase_formula_reason(row: PrintedRow, ev: Evidence) -> str:
     speed, lag = ev.data.road.speed, ev.ours["road.rear_lag"]
     wavelength = ev.table.value("s32.lambda")
     return (
-        f"(l1/l2)·2·3.14 = {l1:g}/{l2:g}·6.28 = {l1 / l2 * 2 * 3.14:.4f}, not {row.value} (the "
+        f"(l1/l2)·2·3.14 = {l1:g}/{l2:g}·6.28 = {l1 / l2 * 2 * 3.14:.4f}, not {row.number()} (the "
         f"forcing frequency, repeated), and a phase is not in rad/s; the rear tyre meets the "
         f"road (l1 + l2)/V = {(l1 + l2) / speed:.4f} s later, a lag of 2π (l1 + l2)/λ = "
         f"{lag:.4f} rad ({np.degrees(lag):.1f}°, {(l1 + l2) / wavelength:.2f} of a wavelength)."
@@ -676,13 +710,11 @@ def half_wavelength_lag_reason(row: PrintedRow, ev: Evidence) -> str:
 def steady_amplitude_reason(row: PrintedRow, ev: Evidence) -> str:
     """Show how close any (m, J) comes to both printed steady amplitudes with one phasing."""
     phasing = str(row.compare).split(".")[1]
-    search, which = ev.searches[phasing], str(row.mode)
+    search, which = ev.searches[phasing], row.about()
     other = "pitch" if which == "bounce" else "bounce"
-    printed = float(row.value or 0.0)
+    printed = row.number()
     printed_other = next(
-        float(r.value or 0.0)
-        for r in ev.table.rows
-        if r.compare == f"steady.{phasing}.body.{other}"
+        r.number() for r in ev.table.rows if r.compare == f"steady.{phasing}.body.{other}"
     )
     misfit = np.maximum(
         np.abs(search[which] / printed - 1), np.abs(search[other] / printed_other - 1)
@@ -732,7 +764,7 @@ REASONS: dict[str, Callable[[PrintedRow, Evidence], str]] = {
 
 def psd_peak_note(row: PrintedRow, ev: Evidence) -> str:
     """Note the peak of the paper's own eigenvalue beside a reading that agrees."""
-    peak = free_spectrum_peak(ev.table.eigenvalue(str(row.mode)))
+    peak = free_spectrum_peak(ev.table.eigenvalue(row.about()))
     return (
         "within the 2 digits read off the figure; the paper's own eigenvalue gives "
         f"{peak:.3f} rad/s"
@@ -799,19 +831,19 @@ def _numeric_row(
 def number_rule(row: PrintedRow, ev: Evidence) -> ReproductionRow:
     """Compare a printed value with ridelab's, within the row's tolerance or the table's."""
     tolerance = row.tolerance if row.tolerance is not None else ev.table.tolerance
-    return _numeric_row(row, ev, float(row.value or 0.0), row.printed, tolerance)
+    return _numeric_row(row, ev, row.number(), row.printed, tolerance)
 
 
 def reading_rule(row: PrintedRow, ev: Evidence) -> ReproductionRow:
     """Compare a value read off a figure, within half a unit of its last printed digit."""
-    value = float(row.value or 0.0)
+    value = row.number()
     tolerance = max(ev.table.tolerance, _half_unit(row.printed) / abs(value))
     return _numeric_row(row, ev, value, row.printed, tolerance)
 
 
 def vector_ratio_rule(row: PrintedRow, ev: Evidence) -> ReproductionRow:
     """Compare the ratio x/theta of a printed vector (x, theta) with ridelab's."""
-    x0, th0 = row.vector or (0.0, 1.0)
+    x0, th0 = row.components()
     ratio = x0 / th0
     text = f"{row.printed} (x/θ = {ratio:.4g})"
     return _numeric_row(row, ev, ratio, text, ev.table.tolerance)

@@ -47,10 +47,22 @@ KINDS: dict[str, str] = {
 }
 
 Mode = Literal["bounce", "pitch"]
+#: A plain finite number: a string with a unit, a boolean or nan is refused, not converted.
+Number = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+
+#: What a missing or malformed field should hold, for messages.
+EXPECTED: dict[str, str] = {
+    "value": "the printed number, in the row's unit",
+    "vector": "the printed vector [x, theta]",
+    "tolerance": "a relative tolerance between 0 and 1",
+    "unit": "the unit of the compared quantity",
+    "compare": "the ridelab quantity or expression check compared with",
+    "printed": "the text as printed",
+}
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
+    model_config = ConfigDict(extra="forbid", frozen=True)
 
 
 class _Row(_Strict):
@@ -73,18 +85,18 @@ class _Compared(_Row):
 
 class _NumberRow(_Compared):
     kind: Literal["number"]
-    value: float
-    tolerance: float | None = Field(None, gt=0)
+    value: Number
+    tolerance: Annotated[float, Field(strict=True, gt=0, lt=1)] | None = None
 
 
 class _ReadingRow(_Compared):
     kind: Literal["reading"]
-    value: float
+    value: Number
 
 
 class _VectorRatioRow(_Compared):
     kind: Literal["vector_ratio"]
-    vector: tuple[float, float]
+    vector: tuple[Number, Number]
 
 
 class _ExpressionRow(_Row):
@@ -127,7 +139,7 @@ class _TableFile(_Strict):
     paper: str
     title: str
     citation: str
-    tolerance: float = Field(gt=0, lt=1)
+    tolerance: Annotated[float, Field(strict=True, gt=0, lt=1)]
     eigenvalues: tuple[_Eigenvalue, ...] = ()
     frequency_pairs: tuple[_Pair, ...] = ()
     rows: tuple[_ANY_ROW, ...]
@@ -178,7 +190,7 @@ class PrintedRow:
     printed: str = ""
     unit: str = ""
     value: float | None = None
-    vector: tuple[float, float] | None = None
+    vector: tuple[Number, Number] | None = None
     compare: str | None = None
     expression: str | None = None
     ridelab_text: str | None = None
@@ -189,6 +201,24 @@ class PrintedRow:
     reason_text: str = ""
     note: str = ""
     note_from: str | None = None
+
+    def number(self) -> float:
+        """Return the printed value; a row without one (an equation, a vector) raises."""
+        if self.value is None:
+            raise ValueError(f"row {self.id!r} ({self.kind}) has no printed value")
+        return self.value
+
+    def components(self) -> tuple[float, float]:
+        """Return the printed vector ``(x, theta)``; a row without one raises."""
+        if self.vector is None:
+            raise ValueError(f"row {self.id!r} ({self.kind}) has no printed vector")
+        return self.vector
+
+    def about(self) -> str:
+        """Return the mode the row is about; a row about none raises."""
+        if self.mode is None:
+            raise ValueError(f"row {self.id!r} is about no mode")
+        return self.mode
 
 
 @dataclass(frozen=True)
@@ -243,10 +273,7 @@ class PaperTable:
 
     def value(self, row_id: str) -> float:
         """Return the printed number of the row called ``row_id``."""
-        value = self.row(row_id).value
-        if value is None:
-            raise KeyError(f"{row_id} has no printed value")
-        return value
+        return self.row(row_id).number()
 
     def eigenvalue(self, mode: str) -> complex:
         """Return the printed eigenvalue [1/s] of ``mode``, positive imaginary part."""
@@ -433,17 +460,19 @@ def _describe(error: Any, document: dict[str, Any], source: str) -> ParameterErr
     field = f"{source}: {where}" if where else source
     in_row = f" in row {row_id!r}" if row_id is not None else ""
     kind = error["type"]
+    key = next((str(p) for p in reversed(loc) if isinstance(p, str)), "")
+    expected = f"; expected {EXPECTED[key]}" if key in EXPECTED else ""
     if kind == "missing":
-        return ParameterError(field, f"missing{in_row}")
+        return ParameterError(field, f"missing{in_row}{expected}")
     if kind == "extra_forbidden":
         allowed = _allowed(loc, document)
         return ParameterError(field, f"unknown key{in_row}{did_you_mean(str(loc[-1]), allowed)}")
     if kind in ("union_tag_invalid", "union_tag_not_found"):
-        value = error.get("ctx", {}).get("tag", "")
-        got = f"{value!r} " if value else ""
-        return ParameterError(
-            f"{field}.kind", f"{got}is not a kind{in_row}; expected one of {', '.join(KINDS)}"
-        )
+        tag = error.get("ctx", {}).get("tag")
+        problem = f"{tag!r} is not a kind{in_row}" if tag is not None else f"missing{in_row}"
+        return ParameterError(f"{field}.kind", f"{problem}; expected one of {', '.join(KINDS)}")
+    if key in EXPECTED:
+        return ParameterError(field, f"{error['input']!r}{in_row}{expected}")
     return ParameterError(field, f"{error['input']!r}{in_row}: {error['msg']}")
 
 
