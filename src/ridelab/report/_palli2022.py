@@ -396,6 +396,8 @@ def _ridelab_values(
 ) -> dict[str, float]:
     """Return ridelab's value of every quantity of :data:`QUANTITIES`."""
     road, sine = data.road, parse_road(data.road.spec)
+    # the paper's road is a sine: it has a forcing frequency and both steady states
+    assert road.frequency is not None
     assert road.steady is not None and road.steady_rear_phase is not None
     ours = {name: params[name] for name in QUANTITIES if name in params}
     for mode in MODES:
@@ -418,7 +420,7 @@ def _ridelab_values(
         "road.wavelength": sine.wavelength,
         "road.speed": road.speed * 3.6,
         "road.period": sine.wavelength / road.speed,
-        "road.frequency": float(road.frequency or 0.0),
+        "road.frequency": float(road.frequency),
         "road.rear_lag": float(road.input_phases[int(np.argmax(lags))]),
     }
     for phasing, steady in (
