@@ -15,12 +15,15 @@ by a tyre ``d`` metres behind the front one is delayed by ``d / V``: a factor
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import warnings
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compat import renamed
 from .._errors import ParameterError
 from ..models._linear import LinearModel
 from ..models._stack import FirstOrderForm, LinearStack
@@ -30,6 +33,7 @@ from ._discrete import displacement_input_form
 __all__ = [
     "EIGENVECTOR_CONDITION_LIMIT",
     "FrequencyResponse",
+    "HarmonicResponse",
     "PoleResidueForm",
     "TransferFunction",
     "frequency_response",
@@ -44,30 +48,120 @@ __all__ = [
 
 @dataclass(frozen=True, eq=False)
 class FrequencyResponse:
-    """``H[k, i, j]``: output ``i`` per unit road input ``j`` at ``omega[k]``.
+    """``fresp[..., i, j, k]``: output ``i`` per unit road input ``j`` at ``omega[k]``.
+
+    The axes are python-control's (output, input, frequency), after a leading variant
+    axis for a batch (:func:`frequency_response_batch`).
 
     Attributes
     ----------
     omega
         Angular frequencies [rad/s], shape ``(K,)``.
-    H
-        Complex responses, shape ``(K, p, m)``, in output units per metre.
-    outputs, inputs
-        Labels.
-    units
+    fresp
+        Complex responses, ``(p, m, K)`` (``(V, p, m, K)`` for a batch), in output units
+        per metre of road input.
+    output_labels, input_labels
+        Labels of the outputs and the road inputs.
+    output_units
         SI units of the outputs (per metre of road input).
     """
 
     omega: NDArray[np.float64]
-    H: NDArray[np.complex128]
-    outputs: tuple[str, ...]
-    inputs: tuple[str, ...]
-    units: tuple[str, ...]
+    fresp: NDArray[np.complex128]
+    output_labels: tuple[str, ...]
+    input_labels: tuple[str, ...]
+    output_units: tuple[str, ...]
+
+    H = renamed(
+        "fresp",
+        lambda fresp: np.moveaxis(fresp, -1, -3),
+        " (axes output, input, frequency; H had frequency, output, input)",
+    )
+    outputs = renamed("output_labels")
+    inputs = renamed("input_labels")
+    units = renamed("output_units")
 
     @property
     def frequency_hz(self) -> NDArray[np.float64]:
         """Frequencies [Hz]."""
         return self.omega / (2.0 * np.pi)
+
+    def __getitem__(self, index: Any) -> NDArray[np.complex128]:
+        """Index the former array ``H[v, k, i, j]`` of :func:`frequency_response_batch`."""
+        warnings.warn(
+            "frequency_response_batch returns a FrequencyResponse: index .fresp[v, i, j, k]",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return np.moveaxis(self.fresp, -1, -3)[index]
+
+    def to_dataframe(self) -> Any:
+        """Return a long :class:`pandas.DataFrame`: a row per output, input and frequency.
+
+        Columns ``variant`` (a batch only), ``output``, ``input``, ``omega``,
+        ``frequency_hz``, ``real``, ``imag``, ``magnitude``, ``phase_deg``.
+        """
+        import pandas as pd  # heavy: only when a table is asked for
+
+        fresp = self.fresp.reshape(-1, *self.fresp.shape[-3:])
+        V, p, m, K = fresp.shape
+        grid = np.indices((V, p, m, K)).reshape(4, -1)
+        values = fresp.ravel()
+        frame = pd.DataFrame(
+            {
+                "variant": grid[0],
+                "output": np.asarray(self.output_labels, dtype=object)[grid[1]],
+                "input": np.asarray(self.input_labels, dtype=object)[grid[2]],
+                "omega": self.omega[grid[3]],
+                "frequency_hz": self.frequency_hz[grid[3]],
+                "real": values.real,
+                "imag": values.imag,
+                "magnitude": np.abs(values),
+                "phase_deg": np.degrees(np.angle(values)),
+            }
+        )
+        return frame if self.fresp.ndim == 4 else frame.drop(columns="variant")
+
+
+@dataclass(frozen=True, eq=False)
+class HarmonicResponse:
+    """The steady state of each output under harmonic road inputs.
+
+    Attributes
+    ----------
+    omega
+        Forcing frequency [rad/s].
+    amplitude
+        ``(p,)`` output amplitudes [SI].
+    phase
+        ``(p,)`` output phases [rad] relative to ``sin(omega t)``.
+    output_labels, output_units
+        Labels and SI units of the outputs.
+    """
+
+    omega: float
+    amplitude: NDArray[np.float64]
+    phase: NDArray[np.float64]
+    output_labels: tuple[str, ...]
+    output_units: tuple[str, ...]
+
+    def __iter__(self) -> Iterator[NDArray[np.float64]]:
+        """Unpack as ``amplitude, phase`` (the former tuple; use the attributes)."""
+        warnings.warn(
+            "harmonic_steady_state returns a HarmonicResponse: use .amplitude and .phase",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return iter((self.amplitude, self.phase))
+
+    def to_dataframe(self) -> Any:
+        """Return a :class:`pandas.DataFrame` by output: ``amplitude``, ``phase``, ``unit``."""
+        import pandas as pd  # heavy: only when a table is asked for
+
+        return pd.DataFrame(
+            {"amplitude": self.amplitude, "phase": self.phase, "unit": self.output_units},
+            index=pd.Index(self.output_labels, name="output"),
+        )
 
 
 #: Eigenvector condition number [-] above which the pole-residue form is not trusted
@@ -232,9 +326,15 @@ def frequency_response(
     FrequencyResponse
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    stack = LinearStack.from_models([model], outputs)
-    H = stack_response(stack, omega)[0]
-    return FrequencyResponse(omega, H, stack.outputs, stack.inputs, stack.output_units)
+    return _response(LinearStack.from_models([model], outputs), omega, batch=False)
+
+
+def _response(stack: LinearStack, omega: NDArray[np.float64], *, batch: bool) -> FrequencyResponse:
+    """Return :func:`stack_response` as a :class:`FrequencyResponse` (of one, or a batch)."""
+    fresp = np.moveaxis(stack_response(stack, omega), 1, -1)  # (V, p, m, K)
+    return FrequencyResponse(
+        omega, fresp if batch else fresp[0], stack.outputs, stack.inputs, stack.output_units
+    )
 
 
 def harmonic_steady_state(
@@ -243,7 +343,7 @@ def harmonic_steady_state(
     amplitude: float,
     input_phases: ArrayLike,
     outputs: Sequence[str] | None = None,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+) -> HarmonicResponse:
     """Return the steady-state amplitude and phase of each output under harmonic road inputs.
 
     Road input ``j`` is ``amplitude * sin(omega t - input_phases[j])``.
@@ -264,13 +364,18 @@ def harmonic_steady_state(
 
     Returns
     -------
-    amplitude, phase
-        ``(p,)``: output amplitudes (SI) and phases [rad] relative to
-        ``sin(omega t)``.
+    HarmonicResponse
+        ``(p,)`` output amplitudes (SI) and phases [rad] relative to ``sin(omega t)``.
     """
     response = frequency_response(model, [omega], outputs)
-    phasor = response.H[0] @ np.exp(-1j * np.asarray(input_phases, dtype=float))
-    return amplitude * np.abs(phasor), np.angle(phasor)
+    phasor = response.fresp[:, :, 0] @ np.exp(-1j * np.asarray(input_phases, dtype=float))
+    return HarmonicResponse(
+        float(omega),
+        amplitude * np.abs(phasor),
+        np.angle(phasor),
+        response.output_labels,
+        response.output_units,
+    )
 
 
 def road_frequency_response(
@@ -298,15 +403,17 @@ def road_frequency_response(
     Returns
     -------
     FrequencyResponse
-        With one input, ``"road"``: ``H`` has shape ``(K, p, 1)``.
+        With one input, ``"road"``: ``fresp`` has shape ``(p, 1, K)``.
     """
     if not (np.isfinite(speed) and speed > 0):
         raise ParameterError("speed", f"{speed:g} m/s must be positive")
     response = frequency_response(model, omega, outputs)
     delays = input_lags(model) / speed
     phasors = np.exp(-1j * response.omega[:, None] * delays[None, :])  # (K, m)
-    H = np.einsum("kpm,km->kp", response.H, phasors)[..., None]
-    return FrequencyResponse(response.omega, H, response.outputs, ("road",), response.units)
+    fresp = np.einsum("pmk,km->pk", response.fresp, phasors)[:, None, :]
+    return FrequencyResponse(
+        response.omega, fresp, response.output_labels, ("road",), response.output_units
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -321,32 +428,70 @@ class TransferFunction:
         in :meth:`numerator`.
     denominator
         ``(2 n + 1,)`` coefficients of ``det(M s^2 + C s + K) / det(M)``, monic.
-    outputs, inputs
-        Labels.
+    output_labels, input_labels
+        Labels (formerly ``outputs`` and ``inputs``).
     """
 
     numerators: NDArray[np.float64]
     denominator: NDArray[np.float64]
-    outputs: tuple[str, ...]
-    inputs: tuple[str, ...]
+    output_labels: tuple[str, ...]
+    input_labels: tuple[str, ...]
+
+    outputs = renamed("output_labels")
+    inputs = renamed("input_labels")
 
     def numerator(self, output: str, input_: str) -> NDArray[np.float64]:
         """Return the numerator coefficients of ``output / input_``, leading zeros removed."""
-        coefficients = self.numerators[self.outputs.index(output), self.inputs.index(input_)]
+        coefficients = self.numerators[
+            self.output_labels.index(output), self.input_labels.index(input_)
+        ]
         nonzero = np.flatnonzero(np.abs(coefficients) > 1e-14 * np.abs(coefficients).max())
         return coefficients[nonzero[0] :] if nonzero.size else np.zeros(1)
 
-    def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
-        """Evaluate all entries at complex frequencies ``s``, shape ``(K, p, m)``."""
+    def response(self, s: ArrayLike) -> NDArray[np.complex128]:
+        """Evaluate all entries at complex frequencies ``s`` [rad/s], shape ``(p, m, K)``."""
         s = np.atleast_1d(np.asarray(s, dtype=complex))
         num = np.polynomial.polynomial.polyval(s, self.numerators[..., ::-1].transpose(2, 0, 1))
-        return np.moveaxis(num, -1, 0) / np.polyval(self.denominator, s)[:, None, None]
+        return num / np.polyval(self.denominator, s)
 
-    def to_control(self, output: str, input_: str):
+    def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
+        """Evaluate all entries at ``s``, shape ``(K, p, m)``: the former order of ``response``."""
+        warnings.warn(
+            "TransferFunction(s) is (frequency, output, input): use .response(s), "
+            "(output, input, frequency)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return np.moveaxis(self.response(s), -1, 0)
+
+    def to_control(self, output: str, input_: str) -> Any:
         """Return one entry as a python-control ``TransferFunction``."""
         import control  # optional: python-control is not a dependency
 
         return control.tf(self.numerator(output, input_), self.denominator)
+
+    def to_dataframe(self) -> Any:
+        """Return a long :class:`pandas.DataFrame`: a row per output, input and power of ``s``.
+
+        Columns ``output``, ``input``, ``power``, ``numerator``, ``denominator``.
+        """
+        import pandas as pd  # heavy: only when a table is asked for
+
+        p, m, L = self.numerators.shape
+        grid = np.indices((p, m, L)).reshape(3, -1)
+        power = L - 1 - grid[2]
+        den = self.denominator[::-1]
+        return pd.DataFrame(
+            {
+                "output": np.asarray(self.output_labels, dtype=object)[grid[0]],
+                "input": np.asarray(self.input_labels, dtype=object)[grid[1]],
+                "power": power,
+                "numerator": self.numerators.ravel(),
+                "denominator": np.where(
+                    power < den.size, den[np.minimum(power, den.size - 1)], 0.0
+                ),
+            }
+        )
 
 
 def transfer_functions(
@@ -398,7 +543,8 @@ def frequency_response_batch(
 
     Returns
     -------
-    ndarray
-        ``H[v, k, i, j]``, shape ``(n_models, K, p, m)``.
+    FrequencyResponse
+        ``fresp[v, i, j, k]``, shape ``(n_models, p, m, K)``.
     """
-    return stack_response(LinearStack.from_models(models, outputs), omega)
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    return _response(LinearStack.from_models(models, outputs), omega, batch=True)

@@ -26,6 +26,7 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
 
+from .._compat import renamed
 from .._errors import ModelError
 from ..models._linear import LinearModel
 from ..models._realisation import state_matrix
@@ -46,10 +47,10 @@ class DampedMode:
         What the mode is, e.g. ``"bounce"``, ``"front hop"``.
     eigenvalue
         The eigenvalue with positive imaginary part [rad/s].
-    natural_frequency
-        ``wn = |lambda|`` [rad/s].
-    damped_frequency
-        ``wd = Im(lambda)`` [rad/s].
+    natural_frequency_rad_s
+        ``wn = |lambda|`` [rad/s] (formerly ``natural_frequency``).
+    damped_frequency_rad_s
+        ``wd = Im(lambda)`` [rad/s] (formerly ``damped_frequency``).
     damping_ratio
         ``zeta = -Re(lambda) / |lambda|`` [-].
     shape
@@ -61,21 +62,24 @@ class DampedMode:
 
     label: str
     eigenvalue: complex
-    natural_frequency: float
-    damped_frequency: float
+    natural_frequency_rad_s: float
+    damped_frequency_rad_s: float
     damping_ratio: float
     shape: NDArray[np.complex128]
     coordinates: tuple[str, ...]
 
+    natural_frequency = renamed("natural_frequency_rad_s")
+    damped_frequency = renamed("damped_frequency_rad_s")
+
     @property
     def natural_frequency_hz(self) -> float:
         """Natural frequency [Hz]."""
-        return self.natural_frequency / (2.0 * np.pi)
+        return self.natural_frequency_rad_s / (2.0 * np.pi)
 
     @property
     def damped_frequency_hz(self) -> float:
         """Damped natural frequency [Hz]."""
-        return self.damped_frequency / (2.0 * np.pi)
+        return self.damped_frequency_rad_s / (2.0 * np.pi)
 
     def shape_polar(self) -> dict[str, tuple[float, float]]:
         """Return the shape as ``{coordinate: (magnitude, phase [deg])}``."""
@@ -120,8 +124,8 @@ class UndampedMode:
     ----------
     label
         What the mode is.
-    frequency
-        Undamped natural frequency [rad/s].
+    frequency_rad_s
+        Undamped natural frequency [rad/s] (formerly ``frequency``).
     shape
         M-normalised shape (``phi^T M phi = 1``), sign chosen so that the
         largest component is positive.
@@ -135,15 +139,17 @@ class UndampedMode:
     """
 
     label: str
-    frequency: float
+    frequency_rad_s: float
     shape: NDArray[np.float64]
     coordinates: tuple[str, ...]
     node: float | None
 
+    frequency = renamed("frequency_rad_s")
+
     @property
     def frequency_hz(self) -> float:
         """Undamped natural frequency [Hz]."""
-        return self.frequency / (2.0 * np.pi)
+        return self.frequency_rad_s / (2.0 * np.pi)
 
     def normalized_shape(self) -> NDArray[np.float64]:
         """Return the shape scaled so that its largest component is +1."""
@@ -196,9 +202,9 @@ class ModalAnalysis:
                 {
                     "label": mode.label,
                     "eigenvalue": [float(mode.eigenvalue.real), float(mode.eigenvalue.imag)],
-                    "natural_frequency_rad_s": mode.natural_frequency,
+                    "natural_frequency_rad_s": mode.natural_frequency_rad_s,
                     "natural_frequency_hz": mode.natural_frequency_hz,
-                    "damped_frequency_rad_s": mode.damped_frequency,
+                    "damped_frequency_rad_s": mode.damped_frequency_rad_s,
                     "damping_ratio": mode.damping_ratio,
                     "shape": {k: list(v) for k, v in mode.shape_polar().items()},
                 }
@@ -208,7 +214,7 @@ class ModalAnalysis:
             "undamped_modes": [
                 {
                     "label": mode.label,
-                    "frequency_rad_s": mode.frequency,
+                    "frequency_rad_s": mode.frequency_rad_s,
                     "frequency_hz": mode.frequency_hz,
                     "shape": dict(
                         zip(self.coordinates, map(float, mode.normalized_shape()), strict=True)
@@ -232,9 +238,9 @@ class ModalAnalysis:
             {
                 "kind": "damped",
                 "label": m.label,
-                "natural_frequency_rad_s": m.natural_frequency,
+                "natural_frequency_rad_s": m.natural_frequency_rad_s,
                 "natural_frequency_hz": m.natural_frequency_hz,
-                "damped_frequency_rad_s": m.damped_frequency,
+                "damped_frequency_rad_s": m.damped_frequency_rad_s,
                 "damping_ratio": m.damping_ratio,
                 "eigenvalue": m.eigenvalue,
                 "node_m": None,
@@ -249,7 +255,7 @@ class ModalAnalysis:
             {
                 "kind": "undamped",
                 "label": m.label,
-                "natural_frequency_rad_s": m.frequency,
+                "natural_frequency_rad_s": m.frequency_rad_s,
                 "natural_frequency_hz": m.frequency_hz,
                 "node_m": m.node,
             }
@@ -339,7 +345,7 @@ def modal_analysis(model: LinearModel) -> ModalAnalysis:
     --------
     >>> from ridelab import build_model, load_vehicle
     >>> result = modal_analysis(build_model(load_vehicle("rao-car")))
-    >>> [round(m.frequency, 4) for m in result.undamped]
+    >>> [round(m.frequency_rad_s, 4) for m in result.undamped]
     [5.8593, 9.4341]
     """
     eigenvalues, vectors = _state_eigen(model)
@@ -396,14 +402,14 @@ def _damped_modes(
                 DampedMode(
                     label=_label(shape, coordinates, M),
                     eigenvalue=complex(value),
-                    natural_frequency=wn,
-                    damped_frequency=float(value.imag),
+                    natural_frequency_rad_s=wn,
+                    damped_frequency_rad_s=float(value.imag),
                     damping_ratio=float(-value.real / wn),
                     shape=shape,
                     coordinates=coordinates,
                 )
             )
-    modes.sort(key=lambda m: m.natural_frequency)
+    modes.sort(key=lambda m: m.natural_frequency_rad_s)
     overdamped.sort(key=lambda m: abs(m.eigenvalue))
     return tuple(modes), tuple(overdamped)
 

@@ -37,6 +37,7 @@ import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compat import renamed
 from .._errors import ModelError, ParameterError
 from ..models._linear import LinearModel
 from ..models._stack import LinearStack
@@ -83,19 +84,22 @@ class RoadResponse:
         ``(K,)`` [Hz].
     psd
         ``(p, K)`` one-sided PSDs [unit^2/Hz].
-    outputs, units
-        Labels and SI units.
+    output_labels, output_units
+        Labels and SI units (formerly ``outputs`` and ``units``).
     weights
         ``(K,)`` quadrature weights [Hz] of ``frequency_hz`` (``integral S df = psd @ weights``)
-        when it is the default :func:`quadrature_grid`; ``None`` for a given grid, which
-        :meth:`rms` integrates by the trapezoidal rule.
+        when it is the default quadrature grid; ``None`` for a given grid, which :meth:`rms`
+        integrates by the trapezoidal rule.
     """
 
     frequency_hz: FloatArray
     psd: FloatArray
-    outputs: tuple[str, ...]
-    units: tuple[str, ...]
+    output_labels: tuple[str, ...]
+    output_units: tuple[str, ...]
     weights: FloatArray | None = None
+
+    outputs = renamed("output_labels")
+    units = renamed("output_units")
 
     def rms(self, weight: ArrayLike | None = None) -> FloatArray:
         """Return the RMS of each output, optionally weighted by ``|W(f)|``, shape ``(p,)``."""
@@ -106,7 +110,15 @@ class RoadResponse:
 
     def __getitem__(self, label: str) -> FloatArray:
         """Return the PSD of output ``label``."""
-        return self.psd[self.outputs.index(label)]
+        return self.psd[self.output_labels.index(label)]
+
+    def to_dataframe(self) -> Any:
+        """Return a :class:`pandas.DataFrame`: ``frequency_hz``, then one PSD column per output."""
+        import pandas as pd  # heavy: only when a table is asked for
+
+        frame = pd.DataFrame(self.psd.T, columns=list(self.output_labels))
+        frame.insert(0, "frequency_hz", self.frequency_hz)
+        return frame
 
 
 def road_response(
@@ -296,6 +308,25 @@ class RideMetrics:
             data["travel_ratio"] = dict(self.travel_ratio)
         return data
 
+    def to_dataframe(self) -> Any:
+        """Return a one-row :class:`pandas.DataFrame` of every figure.
+
+        Per-corner figures are columns ``<metric>.<corner>``, as
+        :meth:`RideMetricsBatch.columns` names them.
+        """
+        import pandas as pd  # heavy: only when a table is asked for
+
+        row: dict[str, Any] = {
+            "body_acceleration_rms": self.body_acceleration_rms,
+            "weighted_acceleration_rms": self.weighted_acceleration_rms,
+            "comfort": self.comfort,
+        }
+        for name in ("suspension_travel_rms", "travel_ratio", "dynamic_tire_load_ratio_rms"):
+            for corner, value in (getattr(self, name) or {}).items():
+                row[f"{name}.{corner}"] = value
+        row["weighting"] = self.weighting
+        return pd.DataFrame([row])
+
 
 @dataclass(frozen=True, eq=False)
 class RideMetricsBatch:
@@ -350,6 +381,16 @@ class RideMetricsBatch:
             for i, corner in enumerate(self.corners):
                 data[f"{name}.{corner}"] = values[:, :, i]
         return data
+
+    def to_dataframe(self) -> Any:
+        """Return a :class:`pandas.DataFrame`, a row per variant and speed, a column per figure."""
+        import pandas as pd  # heavy: only when a table is asked for
+
+        V = self.body_acceleration_rms.shape[0]
+        index = pd.MultiIndex.from_product(
+            [range(V), self.speeds.tolist()], names=["variant", "speed"]
+        )
+        return pd.DataFrame({k: v.ravel() for k, v in self.columns().items()}, index=index)
 
 
 def ride_metrics(

@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import os
 import threading
-from collections.abc import Callable, Sequence
+import warnings
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,6 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compat import renamed
 from .._errors import ModelError, ParameterError, unknown_name
 from .._io import write_table
 from ..models._linear import LinearModel
@@ -43,6 +45,7 @@ from ._modal import ModalAnalysis, modal_analysis
 
 __all__ = [
     "BatchResult",
+    "InitialState",
     "RoadInput",
     "SimulationResult",
     "check_time_step",
@@ -184,21 +187,24 @@ class SimulationResult:
         ``(N,)`` [s].
     outputs
         ``(p, N)``, one row per channel, SI units.
-    channels, units
-        Labels and SI units of the rows.
+    output_labels, output_units
+        Labels and SI units of the rows (formerly ``channels`` and ``units``).
     """
 
     time: FloatArray
     outputs: FloatArray
-    channels: tuple[str, ...]
-    units: tuple[str, ...]
+    output_labels: tuple[str, ...]
+    output_units: tuple[str, ...]
+
+    channels = renamed("output_labels")
+    units = renamed("output_units")
 
     def __getitem__(self, label: str) -> FloatArray:
         """Return the samples of channel ``label``."""
         try:
-            return self.outputs[self.channels.index(label)]
+            return self.outputs[self.output_labels.index(label)]
         except ValueError:
-            raise ModelError(unknown_name("channel", label, self.channels)) from None
+            raise ModelError(unknown_name("channel", label, self.output_labels)) from None
 
     @property
     def dt(self) -> float:
@@ -209,7 +215,7 @@ class SimulationResult:
         """Return a :class:`pandas.DataFrame` with a ``time`` column and one per channel."""
         import pandas as pd  # heavy: only when a table is asked for
 
-        frame = pd.DataFrame(self.outputs.T, columns=list(self.channels))
+        frame = pd.DataFrame(self.outputs.T, columns=list(self.output_labels))
         frame.insert(0, "time", self.time)
         return frame
 
@@ -222,9 +228,44 @@ class SimulationResult:
         return write_table(self.to_dataframe(), path)
 
 
+@dataclass(frozen=True, eq=False)
+class InitialState:
+    """Initial displacements and rates from static equilibrium.
+
+    Attributes
+    ----------
+    q0, qdot0
+        ``(n_dof,)`` displacements [m, rad] and rates [m/s, rad/s].
+    coordinates
+        Their labels.
+    """
+
+    q0: FloatArray
+    qdot0: FloatArray
+    coordinates: tuple[str, ...]
+
+    def __iter__(self) -> Iterator[FloatArray]:
+        """Unpack as ``q0, qdot0`` (the former tuple; use the attributes)."""
+        warnings.warn(
+            "mode_initial_state returns an InitialState: use .q0 and .qdot0",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return iter((self.q0, self.qdot0))
+
+    def to_dataframe(self) -> Any:
+        """Return a :class:`pandas.DataFrame` indexed by coordinate, columns ``q0``, ``qdot0``."""
+        import pandas as pd  # heavy: only when a table is asked for
+
+        return pd.DataFrame(
+            {"q0": self.q0, "qdot0": self.qdot0},
+            index=pd.Index(self.coordinates, name="coordinate"),
+        )
+
+
 def mode_initial_state(
     model: LinearModel, number: int, amplitude: float = 0.01, *, modes: ModalAnalysis | None = None
-) -> tuple[FloatArray, FloatArray]:
+) -> InitialState:
     """Return initial displacements along undamped mode ``number`` (1 = lowest), at rest.
 
     Parameters
@@ -240,8 +281,8 @@ def mode_initial_state(
 
     Returns
     -------
-    q0, qdot0
-        Initial displacements and (zero) rates, shape ``(n_dof,)``.
+    InitialState
+        Displacements along the mode's shape and zero rates, ``(n_dof,)`` each.
     """
     undamped = (modal_analysis(model) if modes is None else modes).undamped
     if not 1 <= number <= len(undamped):
@@ -249,7 +290,7 @@ def mode_initial_state(
             "initial_mode", f"{number} is not a mode number; expected 1 to {len(undamped)}"
         )
     shape = undamped[number - 1].normalized_shape()
-    return amplitude * shape, np.zeros(model.n_dof)
+    return InitialState(amplitude * shape, np.zeros(model.n_dof), model.coordinates)
 
 
 @dataclass(frozen=True, eq=False)
@@ -604,16 +645,27 @@ class BatchResult:
         ``(n_variants, p, N)`` when stored, else ``None``.
     time
         ``(N,)`` [s].
-    channels, units
-        Labels and SI units.
+    output_labels, output_units
+        Labels and SI units (formerly ``channels`` and ``units``).
     """
 
     rms: FloatArray
     peak: FloatArray
     outputs: FloatArray | None
     time: FloatArray
-    channels: tuple[str, ...]
-    units: tuple[str, ...]
+    output_labels: tuple[str, ...]
+    output_units: tuple[str, ...]
+
+    channels = renamed("output_labels")
+    units = renamed("output_units")
+
+    def to_dataframe(self) -> Any:
+        """Return a pandas DataFrame, a row per variant: ``rms.<label>``, ``peak.<label>``."""
+        import pandas as pd  # heavy: only when a table is asked for
+
+        columns = {f"rms.{label}": self.rms[:, i] for i, label in enumerate(self.output_labels)}
+        columns |= {f"peak.{label}": self.peak[:, i] for i, label in enumerate(self.output_labels)}
+        return pd.DataFrame(columns, index=pd.RangeIndex(len(self.rms), name="variant"))
 
 
 def _chunked(arrays: FloatArray, n_chunks: int) -> FloatArray:
@@ -726,8 +778,8 @@ def simulate_stack(
         peak=unchunk(peak),
         outputs=stored,
         time=time_array,
-        channels=stack.outputs,
-        units=stack.output_units,
+        output_labels=stack.outputs,
+        output_units=stack.output_units,
     )
 
 

@@ -15,10 +15,12 @@ bins by a parabola through the log-density of the three bins around each.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compat import renamed
 from .._errors import ParameterError
 
 __all__ = ["Spectrum", "psd", "psd_peaks"]
@@ -30,21 +32,30 @@ class Spectrum:
 
     Attributes
     ----------
-    frequency
-        Bin frequencies [Hz] (or [cycles/m] for a spatial signal), ``(K,)``.
+    frequency_hz
+        Bin frequencies [Hz] (cycles/m for a signal sampled in distance, ``fs`` in
+        samples/m), ``(K,)`` (formerly ``frequency``).
     density
         PSD [unit²/Hz], ``(K,)``.
     resolution
         Bin spacing [Hz].
     """
 
-    frequency: NDArray[np.float64]
+    frequency_hz: NDArray[np.float64]
     density: NDArray[np.float64]
     resolution: float
+
+    frequency = renamed("frequency_hz")
 
     def power(self) -> float:
         """Return the integral of the density over frequency (the signal's mean power)."""
         return float(np.sum(self.density) * self.resolution)
+
+    def to_dataframe(self) -> Any:
+        """Return a :class:`pandas.DataFrame` with columns ``frequency_hz`` and ``density``."""
+        import pandas as pd  # heavy: only when a table is asked for
+
+        return pd.DataFrame({"frequency_hz": self.frequency_hz, "density": self.density})
 
 
 def psd(
@@ -136,5 +147,5 @@ def psd_peaks(
             denominator = a - 2 * b + c
             if denominator < 0:
                 offset = 0.5 * (a - c) / denominator
-        peaks.append(spectrum.frequency[i] + offset * spectrum.resolution)
+        peaks.append(spectrum.frequency_hz[i] + offset * spectrum.resolution)
     return np.array(peaks)
