@@ -13,6 +13,12 @@ Examples
 """
 
 from ._errors import ModelError, ParameterError, RidelabError, VehicleFileError
+from .analysis._comfort import (
+    AccelerationRecord,
+    ComfortSummary,
+    comfort_summary,
+    read_acceleration_record,
+)
 from .analysis._discrete import (
     DiscreteSystem,
     DisplacementInputSystem,
@@ -53,6 +59,7 @@ from .analysis._ride import (
     road_response,
 )
 from .analysis._ride_batch import ride_metrics_batch
+from .analysis._runs import ChannelSummary, RoadRun, ride_on_road, simulate_on_road
 from .analysis._simulate import (
     BatchResult,
     RoadInput,
@@ -97,6 +104,7 @@ __all__ = [
     "DEFAULT_PRESET",
     "GRAVITY",
     "TEMPLATES",
+    "AccelerationRecord",
     "AntiRollBar",
     "AsymmetricDamper",
     "BatchResult",
@@ -104,7 +112,9 @@ __all__ = [
     "Bump",
     "BumpStop",
     "Channel",
+    "ChannelSummary",
     "Coil",
+    "ComfortSummary",
     "Connection",
     "Corner",
     "DampedMode",
@@ -135,6 +145,7 @@ __all__ = [
     "RoadPoint",
     "RoadProfile",
     "RoadResponse",
+    "RoadRun",
     "SimulationResult",
     "Sine",
     "Spectrum",
@@ -154,6 +165,7 @@ __all__ = [
     "build_model",
     "check_time_step",
     "coil_spring_rate",
+    "comfort_summary",
     "default_time_step",
     "discretize_foh",
     "displacement_input_form",
@@ -173,17 +185,20 @@ __all__ = [
     "parse_vehicle",
     "psd",
     "psd_peaks",
+    "read_acceleration_record",
     "read_profile_csv",
     "read_vehicle_file",
     "ride_metrics",
     "ride_metrics_batch",
     "ride_metrics_time_domain",
+    "ride_on_road",
     "road_frequency_response",
     "road_function",
     "road_response",
     "simulate",
     "simulate_batch",
     "simulate_nonlinear",
+    "simulate_on_road",
     "static_forces",
     "template_structure",
     "time_grid",

@@ -1,13 +1,18 @@
 """The ``ridelab`` command line.
 
 User errors (a :class:`~ridelab.RidelabError`) print one line on stderr,
-``ridelab: error: <message>``, and exit with code 2; no traceback.
+``ridelab: error: <message>``, and exit with code 2; no traceback. Each command parses
+its options, calls one library function and prints. The core (models, roads,
+analyses, standards) is imported here, as ``import ridelab`` loads it anyway; pandas,
+SymPy (``derive``) and matplotlib (``frf --plot``) are imported inside the command
+that needs them, for start-up time.
 """
 
 from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 from typing import Annotated, Any, NoReturn
 
 import numpy as np
@@ -15,8 +20,27 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from .._errors import RidelabError
-from .._units import SI_SYMBOL
+from .._errors import ParameterError, RidelabError
+from .._io import write_table
+from .._units import SI_SYMBOL, to_si
+from ..analysis._comfort import comfort_summary, read_acceleration_record
+from ..analysis._frequency import frequency_response, road_frequency_response
+from ..analysis._modal import modal_analysis
+from ..analysis._ride import RideMetrics
+from ..analysis._runs import RoadRun, ride_on_road, simulate_on_road
+from ..models._files import (
+    DEFAULT_PRESET,
+    list_presets,
+    load_model,
+    load_structure,
+    load_vehicle_or_structure,
+    lowered,
+)
+from ..models._structure import Structure, lower
+from ..models._vehicle import FIELD_UNITS, TEMPLATES
+from ..roads._random import IsoRoad
+from ..roads._spec import parse_road
+from ..roads._wheel_inputs import TrackPair
 from ._identify import identify_command
 from ._report import report_command, reproduce_command
 from ._sweep import carpet_command, contour_command, optimize_command, sweep_command
@@ -49,9 +73,6 @@ def _g(value: float, digits: int = 6) -> str:
 @app.command("models")
 def models_command() -> None:
     """List the vehicle templates and the presets."""
-    from ..models._files import DEFAULT_PRESET, list_presets
-    from ..models._vehicle import TEMPLATES
-
     console = _console()
     templates = Table(title="Templates", title_justify="left")
     for column in ("template", "coordinates", "description"):
@@ -74,10 +95,6 @@ def check_command(
     file: Annotated[str, typer.Argument(help="The vehicle file (.toml) or a preset name.")],
 ) -> None:
     """Validate a vehicle file and print its parameters in SI units."""
-    from ..models._files import load_vehicle_or_structure, lowered
-    from ..models._structure import Structure
-    from ..models._vehicle import FIELD_UNITS
-
     loaded = load_vehicle_or_structure(file)
     console = _console()
     if isinstance(loaded, Structure):  # a user-defined model: its parts and parameters
@@ -140,8 +157,6 @@ def derive_command(
     ] = False,
 ) -> None:
     """Equations of motion by Lagrange's method (T, U, D), symbolically."""
-    from ..models._files import load_structure
-    from ..models._structure import lower
     from ..symbolic._derive import derive
     from ..symbolic._format import to_latex, to_text
 
@@ -174,9 +189,6 @@ def modes_command(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON on stdout.")] = False,
 ) -> None:
     """Eigenvalues, natural frequencies, damping ratios, mode shapes and nodes."""
-    from ..analysis._modal import modal_analysis
-    from ..models._files import load_model
-
     result = modal_analysis(load_model(vehicle))
     if as_json:
         sys.stdout.write(json.dumps(result.to_dict(), indent=2) + "\n")
@@ -230,7 +242,6 @@ def modes_command(
 
 
 def _quantity(text: str | None, kind: str, field: str) -> float | None:
-    from .._units import to_si
 
     if text is None:
         return None
@@ -258,12 +269,6 @@ def road_command(
     given) and sampled at --dx, so the file holds the road ridelab simulate drives.
     """
     import pandas as pd
-
-    from .._errors import ParameterError
-    from .._io import write_table
-    from ..roads._random import IsoRoad
-    from ..roads._spec import parse_road
-    from ..roads._wheel_inputs import TrackPair
 
     road = parse_road(spec)
     total = _quantity(length, "length", "length")
@@ -342,15 +347,6 @@ def simulate_command(
     ] = False,
 ) -> None:
     """Simulate a vehicle from an undamped mode, on a road, or both; write every channel."""
-    from .._errors import ParameterError
-    from ..analysis._frequency import harmonic_steady_state
-    from ..analysis._simulate import default_time_step, mode_initial_state, simulate, time_grid
-    from ..analysis._spectra import psd, psd_peaks
-    from ..models._files import load_model
-    from ..roads._profiles import Sine
-    from ..roads._spec import parse_road
-    from ..roads._wheel_inputs import input_lags, wheel_inputs
-
     if not duration:
         raise ParameterError("duration", "missing; give --duration, e.g. 10s")
     if not out:
@@ -359,79 +355,50 @@ def simulate_command(
         raise ParameterError("out", f"{out!r}: expected a .csv or .parquet file")
     model = load_model(vehicle)
     T = _quantity(duration, "time", "duration")
-    step = _quantity(dt, "time", "dt") if dt is not None else default_time_step(model)
-    t = time_grid(T, step)
+    step = _quantity(dt, "time", "dt")
     road = parse_road(road_spec) if road_spec is not None else None
     V = _quantity(speed, "speed", "speed")
-    phase = _quantity(rear_phase, "angle", "rear_phase")
     if road is not None and V is None:
         raise ParameterError("speed", "missing; a road needs --speed, e.g. 50km/h")
     if road is None and V is not None:
         raise ParameterError("speed", "given without --road")
-    if phase is not None and not isinstance(road, Sine):
-        raise ParameterError("rear_phase", "applies to sine roads only")
     if road is None and initial_mode is None:
         raise ParameterError(
             "simulate", "nothing to simulate: give --road and --speed, --initial-mode, or both"
         )
-    q0 = qdot0 = None
-    if initial_mode is not None:
-        q0, qdot0 = mode_initial_state(model, initial_mode)
-    if lift_off:
-        from ..analysis._nonlinear import TireLiftOff, simulate_nonlinear
-        from ..roads._wheel_inputs import road_function
-
-        road_at = None
-        if road is not None:
-            road_at = road_function(
-                model, road, V, t_start=0.0, t_end=float(t[-1]), rear_phase=phase
-            )
-        result = simulate_nonlinear(model, t, [TireLiftOff()], road_at, q0=q0, qdot0=qdot0)
-    else:
-        inputs = wheel_inputs(model, road, V, t, rear_phase=phase) if road is not None else None
-        result = simulate(model, t, inputs, q0=q0, qdot0=qdot0)
-
-    summary: dict[str, dict[str, Any]] = {}
-    steady = None
-    if isinstance(road, Sine) and not lift_off:  # the closed form is the linear response's
-        omega = road.wavenumber * V
-        lags = input_lags(model)
-        phases = np.where(lags > 0, phase, 0.0) if phase is not None else road.wavenumber * lags
-        steady, _ = harmonic_steady_state(model, omega, road.amplitude, phases, result.channels)
-    for i, label in enumerate(result.channels):
-        y = result.outputs[i]
-        entry: dict[str, Any] = {
-            "rms": float(np.sqrt(np.mean(y**2))),
-            "peak": float(np.max(np.abs(y))),
-        }
-        if steady is not None:
-            entry["steady_state_amplitude"] = float(steady[i])
-        if with_psd and np.any(y != 0):
-            free = road is None
-            spectrum = psd(
-                y,
-                1.0 / result.dt,
-                window="boxcar" if free else "hann",
-                detrend=not free and "constant",
-            )
-            entry["psd_peaks_hz"] = [float(f) for f in psd_peaks(spectrum)]
-        summary[label] = entry
-    path = result.write(out)
+    run = simulate_on_road(
+        model,
+        road,
+        V,
+        T,
+        step,
+        rear_phase=_quantity(rear_phase, "angle", "rear_phase"),
+        lift_off=lift_off,
+        initial_mode=initial_mode,
+        psd=with_psd,
+    )
+    path = run.result.write(out)
     if as_json:
-        sys.stdout.write(json.dumps({"channels": summary}, indent=2) + "\n")
-        return
+        sys.stdout.write(json.dumps(run.to_dict(), indent=2) + "\n")
+    else:
+        _print_run(run, path)
+
+
+def _print_run(run: RoadRun, path: Path) -> None:
+    """Print where a run was written and its summary, one row per channel."""
     console = _console()
-    console.print(f"{len(t)} steps of {result.dt:g} s written to {path}")
+    console.print(f"{run.result.time.size} steps of {run.result.dt:g} s written to {path}")
     table = Table(title_justify="left")
     for column in ("channel", "rms", "peak", "steady-state amplitude", "PSD peaks [Hz]"):
         table.add_column(column, overflow="fold")
-    for label, entry in summary.items():
+    for label, entry in run.summary.items():
+        steady = entry.steady_state_amplitude
         table.add_row(
             label,
-            f"{entry['rms']:.4g}",
-            f"{entry['peak']:.4g}",
-            f"{entry['steady_state_amplitude']:.4g}" if "steady_state_amplitude" in entry else "",
-            ", ".join(f"{f:.4g}" for f in entry.get("psd_peaks_hz", [])),
+            f"{entry.rms:.4g}",
+            f"{entry.peak:.4g}",
+            "" if steady is None else f"{steady:.4g}",
+            ", ".join(f"{f:.4g}" for f in entry.psd_peaks_hz or ()),
         )
     console.print(table)
 
@@ -453,10 +420,6 @@ def frf_command(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON on stdout.")] = False,
 ) -> None:
     """Frequency response from a road input (one tyre, or the road with the wheelbase delay)."""
-    from .._errors import ParameterError
-    from ..analysis._frequency import frequency_response, road_frequency_response
-    from ..models._files import load_model
-
     model = load_model(vehicle)
     model.channel(output)
     low = _quantity(fmin, "frequency", "fmin")
@@ -500,7 +463,6 @@ def frf_command(
 
 
 def _seat(text: str | None) -> tuple[float, float] | None:
-    from .._errors import ParameterError
 
     if text is None:
         return None
@@ -532,50 +494,31 @@ def ride_command(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON on stdout.")] = False,
 ) -> None:
     """Ride comfort (ISO 2631-1), suspension travel and road holding on an ISO 8608 road."""
-    from .._errors import ParameterError
-    from ..analysis._ride import ride_metrics
-    from ..models._files import load_model
-    from ..roads._random import IsoRoad
-    from ..roads._spec import parse_road
-
     if not road_spec:
         raise ParameterError("road", "missing; give --road iso8608:class=C")
-    road = parse_road(road_spec)
-    if not isinstance(road, IsoRoad):
-        raise ParameterError(
-            "road", f"{road_spec!r}: ride metrics need a random road (iso8608:...)"
-        )
     if not speed:
         raise ParameterError("speed", "missing; give --speed, e.g. 80km/h")
     V = _quantity(speed, "speed", "speed")
     model = load_model(vehicle)
     if lift_off and time_domain is None:
         raise ParameterError("lift_off", "needs --time-domain DURATION (a nonlinear simulation)")
-    if time_domain is not None:
-        from ..analysis._nonlinear import TireLiftOff
-        from ..analysis._ride import ride_metrics_time_domain
-
-        metrics = ride_metrics_time_domain(
-            model,
-            road,
-            V,
-            _quantity(time_domain, "time", "time_domain"),
-            nonlinearities=[TireLiftOff()] if lift_off else (),
-            seat=_seat(seat),
-            travel=_quantity(travel, "length", "travel"),
-        )
-    else:
-        metrics = ride_metrics(
-            model,
-            road.spectrum,
-            V,
-            seat=_seat(seat),
-            travel=_quantity(travel, "length", "travel"),
-            tracks=road.tracks,
-        )
+    metrics = ride_on_road(
+        model,
+        road_spec,
+        V,
+        seat=_seat(seat),
+        travel=_quantity(travel, "length", "travel"),
+        time_domain=_quantity(time_domain, "time", "time_domain"),
+        lift_off=lift_off,
+    )
     if as_json:
         sys.stdout.write(json.dumps(metrics.to_dict(), indent=2) + "\n")
-        return
+    else:
+        _print_ride(metrics)
+
+
+def _print_ride(metrics: RideMetrics) -> None:
+    """Print the comfort line and the table of corners."""
     console = _console()
     console.print(
         f"weighted RMS acceleration ({metrics.weighting}) "
@@ -616,58 +559,18 @@ def comfort_command(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON on stdout.")] = False,
 ) -> None:
     """ISO 2631-1 evaluation of an acceleration record: a_w, VDV, MTVV, crest factor."""
-    import pandas as pd
-
-    from .._errors import ParameterError
-    from ..standards import iso_2631_1 as iso
-
     if not column:
         raise ParameterError("column", "missing; give --column NAME")
-    try:
-        frame = pd.read_csv(record)
-    except (OSError, ValueError) as exc:
-        raise ParameterError("record", f"{record!r}: cannot read the CSV file ({exc})") from None
-    for name in (time_column, column):
-        if name not in frame.columns:
-            raise ParameterError(
-                name, f"no such column in {record!r}; found {', '.join(map(str, frame.columns))}"
-            )
-    t = pd.to_numeric(frame[time_column], errors="coerce").to_numpy(dtype=float)
-    a = pd.to_numeric(frame[column], errors="coerce").to_numpy(dtype=float)
-    for name, values in ((time_column, t), (column, a)):
-        bad = np.flatnonzero(~np.isfinite(values))
-        if bad.size:
-            raise ParameterError(name, f"sample {bad[0] + 1} is not a number")
-    if t.size < 2 or np.any(np.diff(t) <= 0):
-        raise ParameterError(time_column, "times must increase")
-    steps = np.diff(t)
-    if np.max(np.abs(steps - steps.mean())) > 1e-6 * steps.mean():
-        raise ParameterError(time_column, "samples must be uniformly spaced in time")
-    fs = 1.0 / steps.mean()
-    w = iso.weighting(weighting_name)
-    if t[-1] - t[0] < 1.0:
-        raise ParameterError("record", f"{t[-1] - t[0]:g} s is shorter than the 1 s running RMS")
-    if t[-1] - t[0] < 1.0 / w.f1:
-        raise ParameterError(
-            "record",
-            f"{t[-1] - t[0]:g} s is too short for {w.name}: it needs at least {1 / w.f1:g} s",
-        )
-    aw = iso.weighted_acceleration(a, fs, w.name)
-    result = {
-        "weighting": w.name,
-        "weighted_rms": float(np.sqrt(np.mean(aw**2))),
-        "vdv": iso.vdv(aw, fs),
-        "mtvv": iso.mtvv(aw, fs),
-        "crest_factor": iso.crest_factor(aw),
-    }
+    summary = comfort_summary(
+        read_acceleration_record(record, column, time_column=time_column), weighting_name
+    )
     if as_json:
-        sys.stdout.write(json.dumps(result, indent=2) + "\n")
+        sys.stdout.write(json.dumps(summary.to_dict(), indent=2) + "\n")
         return
-    console = _console()
-    console.print(
-        f"{column} ({w.name}): a_w = {result['weighted_rms']:.4g} m/s² "
-        f"({iso.comfort_reaction(result['weighted_rms'])}), VDV = {result['vdv']:.4g} m/s^1.75, "
-        f"MTVV = {result['mtvv']:.4g} m/s², crest factor {result['crest_factor']:.3g}"
+    _console().print(
+        f"{column} ({summary.weighting}): a_w = {summary.weighted_rms:.4g} m/s² "
+        f"({summary.comfort}), VDV = {summary.vdv:.4g} m/s^1.75, "
+        f"MTVV = {summary.mtvv:.4g} m/s², crest factor {summary.crest_factor:.3g}"
     )
 
 
