@@ -190,21 +190,7 @@ def simulate_on_road(
     q0 = qdot0 = None
     if initial_mode is not None:
         q0, qdot0 = mode_initial_state(model, initial_mode)
-    if lift_off:
-        road_at = None
-        if road is not None:
-            road_at = road_function(
-                model, road, speed, t_start=0.0, t_end=float(time[-1]), rear_phase=rear_phase
-            )
-        nonlinearities = [TireLiftOff()]
-        result = simulate_nonlinear(
-            model, time, nonlinearities, road_at, q0=q0, qdot0=qdot0, outputs=outputs
-        )
-    else:
-        inputs = None
-        if road is not None:
-            inputs = wheel_inputs(model, road, speed, time, rear_phase=rear_phase)
-        result = simulate(model, time, inputs, q0=q0, qdot0=qdot0, outputs=outputs)
+    result = _run(model, road, speed, time, rear_phase, lift_off, q0, qdot0, outputs)
     steady = None
     if isinstance(road, Sine) and not lift_off:  # the closed form is the linear response's
         steady = _sine_steady_state(model, road, speed, rear_phase, result.channels)
@@ -213,6 +199,33 @@ def simulate_on_road(
         for i, label in enumerate(result.channels)
     }
     return RoadRun(result, MappingProxyType(summary), nonlinear=lift_off)
+
+
+def _run(
+    model: LinearModel,
+    road: Road | None,
+    speed: float | None,
+    time: np.ndarray,
+    rear_phase: float | None,
+    lift_off: bool,
+    q0: np.ndarray | None,
+    qdot0: np.ndarray | None,
+    outputs: Sequence[str] | None,
+) -> SimulationResult:
+    """Simulate on the nonlinear path with tyre lift-off, or on the exact linear one."""
+    if lift_off:
+        road_at = None
+        if road is not None:
+            road_at = road_function(
+                model, road, speed, t_start=0.0, t_end=float(time[-1]), rear_phase=rear_phase
+            )
+        return simulate_nonlinear(
+            model, time, [TireLiftOff()], road_at, q0=q0, qdot0=qdot0, outputs=outputs
+        )
+    inputs = None
+    if road is not None:
+        inputs = wheel_inputs(model, road, speed, time, rear_phase=rear_phase)
+    return simulate(model, time, inputs, q0=q0, qdot0=qdot0, outputs=outputs)
 
 
 def _check_run(

@@ -285,9 +285,9 @@ def road_command(
         road = road.realize(0.0, total, track_width=width)
     elif width is not None and not isinstance(road, TrackPair):
         road = TrackPair(road, road)
-    if x[-1] > road_end(road):
+    if x[-1] > _road_end(road):
         raise ParameterError(
-            "length", f"{total:g} m runs past the profile's end, {road_end(road):g} m"
+            "length", f"{total:g} m runs past the profile's end, {_road_end(road):g} m"
         )
     if isinstance(road, TrackPair):
         frame = pd.DataFrame(
@@ -303,7 +303,7 @@ def road_command(
     _console().print(f"wrote {len(x)} samples to {path}")
 
 
-def road_end(road: Any) -> float:
+def _road_end(road: Any) -> float:
     """Return the last distance a profile (or both tracks of a pair) is defined at [m]."""
     if hasattr(road, "left"):
         return min(road.left.end, road.right.end)

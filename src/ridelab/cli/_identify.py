@@ -5,19 +5,27 @@ the ``--unknown`` specs (bounds with units) and the data file, and prints the
 estimates with their standard errors, the fit quality and the residuals. A fit
 that leaves the data unexplained prints "no fit" and exits with code 1; input
 errors are :class:`~ridelab.RidelabError` (one line, exit code 2, from ``main``).
+The design package (SciPy's optimisers) is imported inside the command, for start-up
+time.
 """
 
 from __future__ import annotations
 
 import json
 import sys
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
 from rich.table import Table
 
 from .._errors import ParameterError, did_you_mean
+from .._units import SI_SYMBOL, to_si
+from ..models._files import KEY_KINDS, load_vehicle
+from ..models._vehicle import Vehicle, unit_of
+
+if TYPE_CHECKING:
+    from ..design._identify import Identification
 
 __all__ = ["identify_command", "parse_unknown"]
 
@@ -53,9 +61,6 @@ def parse_unknown(
     >>> parse_unknown("front.spring_rate:10 kN/m:40 kN/m")
     ('front.spring_rate', (10000.0, 40000.0))
     """
-    from .._units import to_si
-    from ..models._files import KEY_KINDS
-
     parts = [part.strip() for part in text.split(":")]
     name = parts[0]
     if len(parts) not in (1, 3, 4) or not name:
@@ -110,11 +115,8 @@ def identify_command(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON on stdout.")] = False,
 ) -> None:
     """Identify vehicle parameters from measured eigenvalues, modes or FRF points."""
-    from .._units import SI_SYMBOL
     from ..design._identify import identify
     from ..design._measured import read_modal_data
-    from ..models._files import load_vehicle
-    from ..models._vehicle import unit_of
 
     if not unknown:
         raise ParameterError("unknown", "missing; give --unknown NAME[:LOW:HIGH], e.g. body.mass")
@@ -132,26 +134,17 @@ def identify_command(
             raise typer.Exit(1)
         return
 
+    _print_identification(car, result)
+    if not result.success:
+        raise typer.Exit(1)
+
+
+def _print_identification(car: Vehicle, result: Identification) -> None:
+    """Print the estimates, the correlation, the residuals and the fit quality."""
     console = Console(highlight=False, soft_wrap=True)
     title = car.name or car.template
     console.print(f"{title} ({car.template}): {result.message}")
-    table = Table(title="Estimates", title_justify="left")
-    for column in ("parameter", "estimate", "± std. error", "unit", "rel. error", "bounds"):
-        table.add_column(column, overflow="fold")
-    for name in result.names:
-        value, error = result.estimates[name], result.standard_errors[name]
-        unit = SI_SYMBOL.get(unit_of(name), unit_of(name))
-        low, high = result.bounds[name]
-        relative = f"{error / value:.2%}" if error == error and error != float("inf") else "—"
-        table.add_row(
-            name + (" (at bound)" if name in result.at_bounds else ""),
-            _g(value, 6),
-            _g(error, 3) if error == error else "—",
-            unit,
-            relative,
-            f"{_g(low)} to {_g(high)}",
-        )
-    console.print(table)
+    console.print(_estimates_table(result))
     if len(result.names) > 1:
         corr = Table(title="Correlation", title_justify="left")
         corr.add_column("")
@@ -183,5 +176,24 @@ def identify_command(
         f"residual norm {result.residual_norm:.4g}, {result.n_residuals} residuals, "
         f"{len(result.names)} unknowns, {result.dof} degrees of freedom{chi}"
     )
-    if not result.success:
-        raise typer.Exit(1)
+
+
+def _estimates_table(result: Identification) -> Table:
+    """Return the table of estimates with their standard errors and bounds."""
+    table = Table(title="Estimates", title_justify="left")
+    for column in ("parameter", "estimate", "± std. error", "unit", "rel. error", "bounds"):
+        table.add_column(column, overflow="fold")
+    for name in result.names:
+        value, error = result.estimates[name], result.standard_errors[name]
+        unit = SI_SYMBOL.get(unit_of(name), unit_of(name))
+        low, high = result.bounds[name]
+        relative = f"{error / value:.2%}" if error == error and error != float("inf") else "—"
+        table.add_row(
+            name + (" (at bound)" if name in result.at_bounds else ""),
+            _g(value, 6),
+            _g(error, 3) if error == error else "—",
+            unit,
+            relative,
+            f"{_g(low)} to {_g(high)}",
+        )
+    return table

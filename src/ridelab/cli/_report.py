@@ -4,6 +4,8 @@ Thin layers over :mod:`ridelab.report`: they check every input first (the vehicl
 the road, the output folder), so that a user error prints one line and exits with
 code 2 before any work or output; then they show the steps on stderr (a progress
 bar on a terminal, one line per step otherwise) and print where the report is.
+The report package (and rich's progress bar) is imported inside the command, for
+start-up time.
 """
 
 from __future__ import annotations
@@ -18,6 +20,9 @@ from rich.console import Console
 from rich.table import Table
 
 from .._errors import ParameterError
+from .._units import to_si
+from ..models._files import load_model
+from ..roads._spec import parse_road
 
 __all__ = ["report_command", "reproduce_command"]
 
@@ -63,8 +68,6 @@ def _steps(names: Sequence[str]) -> Iterator[Callable[[str], None]]:
 
 
 def _quantity(text: str | None, kind: str, field: str) -> float | None:
-    from .._units import to_si
-
     return None if text is None else to_si(text.strip(), kind, field)
 
 
@@ -110,10 +113,8 @@ def report_command(
     ] = 300,
 ) -> None:
     """Write a self-contained HTML report of a vehicle: modes, responses, spectra, comfort."""
-    from ..models._files import load_model
     from ..report._data import REPORT_STEPS, report_data
     from ..report._render import RENDER_STEPS, check_report_folder, write_report
-    from ..roads._spec import parse_road
 
     if not out:
         raise ParameterError("out", "missing; give --out FOLDER")

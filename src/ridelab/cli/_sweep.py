@@ -5,7 +5,9 @@ Thin layers over :func:`ridelab.design._sweep.run_sweep`,
 :mod:`ridelab.design._pareto`. Input errors (a bad spec, a results folder
 that exists, an unreachable scheduler) are :class:`~ridelab.RidelabError`: one line,
 exit code 2, from ``main``, and nothing written. An interrupted sweep (Ctrl-C) keeps the
-chunks it wrote, says how to resume, and exits with code 130.
+chunks it wrote, says how to resume, and exits with code 130. The design package
+(Dask, SciPy's optimisers) and matplotlib are imported inside the command that needs
+them, for start-up time.
 """
 
 from __future__ import annotations
@@ -13,12 +15,16 @@ from __future__ import annotations
 import json
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 from rich.console import Console
 
 from .._errors import ParameterError
+from .._io import write_table
+from .._units import SI_SYMBOL
+from ..models._vehicle import unit_of
 
 __all__ = ["carpet_command", "contour_command", "optimize_command", "sweep_command"]
 
@@ -70,8 +76,6 @@ def sweep_command(
     ] = True,
 ) -> None:
     """Evaluate every design of a sweep spec on Dask, writing Parquet chunk by chunk."""
-    from pathlib import Path
-
     from ..design._spec import load_spec
     from ..design._sweep import SweepInterruptedError, read_results, run_sweep
 
@@ -98,7 +102,6 @@ def sweep_command(
         f" {int(results['feasible'].sum())} feasible"
     )
     if sweep.objectives:
-        from .._io import write_table
         from ..design._pareto import pareto_front
 
         table = pareto_front(results, sweep.objectives, sweep.constraints)
@@ -122,10 +125,8 @@ def optimize_command(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON on stdout.")] = False,
 ) -> None:
     """Minimise the objective of a sweep spec's optimize table within its constraints (SciPy)."""
-    from .._units import SI_SYMBOL
     from ..design._optimize import optimize
     from ..design._spec import load_spec
-    from ..models._vehicle import unit_of
 
     sweep = load_spec(spec)
     result = optimize(sweep, method=method)
