@@ -211,9 +211,9 @@ def modes_command(
         damped.add_row(
             mode.label,
             f"{value.real:.5g} ± {abs(value.imag):.5g}j",
-            f"{mode.natural_frequency:.5g}",
+            f"{mode.natural_frequency_rad_s:.5g}",
             f"{mode.natural_frequency_hz:.4g}",
-            f"{mode.damped_frequency:.5g}",
+            f"{mode.damped_frequency_rad_s:.5g}",
             f"{mode.damping_ratio:.4g}",
             shape,
         )
@@ -235,7 +235,7 @@ def modes_command(
         )
         node = "—" if mode.node is None else f"{mode.node:+.4g}"
         undamped.add_row(
-            mode.label, f"{mode.frequency:.5g}", f"{mode.frequency_hz:.4g}", node, shape
+            mode.label, f"{mode.frequency_rad_s:.5g}", f"{mode.frequency_hz:.4g}", node, shape
         )
     console.print(undamped)
     console.print("node: from the centre of mass, positive forward; pitch positive nose down")

@@ -652,10 +652,10 @@ class _Problem:
         if self.frf:
             assert model is not None  # FRF data always rebuild the model
 
-            H = frequency_response(model, self.omegas, self.outputs).H
+            fresp = frequency_response(model, self.omegas, self.outputs).fresp
             for start, datum in self.frf:
                 k = int(np.searchsorted(self.omegas, 2 * np.pi * datum.frequency_hz))
-                h = H[k, self.outputs.index(datum.output), model.inputs.index(datum.input)]
+                h = fresp[self.outputs.index(datum.output), model.inputs.index(datum.input), k]
                 if datum.value is not None:
                     values[start], values[start + 1] = h.real, h.imag
                 else:

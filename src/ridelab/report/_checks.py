@@ -37,12 +37,21 @@ whatever ``M`` is.
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .._errors import ParameterError
+
+
+def one_row(result: Any) -> Any:
+    """Return a dataclass's fields as a one-row :class:`pandas.DataFrame`."""
+    import pandas as pd  # heavy: only when a table is asked for
+
+    return pd.DataFrame([asdict(result)])
+
 
 __all__ = [
     "FrequencyPairCheck",
@@ -95,6 +104,10 @@ class FrequencyPairCheck:
     bound: float
     ratio: float
     attainable: bool
+
+    def to_dataframe(self) -> Any:
+        """Return the check as a one-row :class:`pandas.DataFrame`."""
+        return one_row(self)
 
 
 def check_frequency_pair(K: ArrayLike, w1: float, w2: float) -> FrequencyPairCheck:
@@ -222,6 +235,10 @@ class InverseSumCheck:
     low: float
     high: float
     consistent: bool
+
+    def to_dataframe(self) -> Any:
+        """Return the check as a one-row :class:`pandas.DataFrame`."""
+        return one_row(self)
 
 
 def check_inverse_eigenvalue_sum(

@@ -403,15 +403,15 @@ def _ridelab_values(
     for mode in MODES:
         found = free_peaks[mode]
         ours |= {
-            f"damped.{mode}.damped_frequency": damped[mode].damped_frequency,
+            f"damped.{mode}.damped_frequency": damped[mode].damped_frequency_rad_s,
             f"damped.{mode}.real_part": float(damped[mode].eigenvalue.real),
-            f"damped.{mode}.natural_frequency": damped[mode].natural_frequency,
+            f"damped.{mode}.natural_frequency": damped[mode].natural_frequency_rad_s,
             f"damped.{mode}.damping_ratio": damped[mode].damping_ratio,
             f"undamped.{mode}.node": float(undamped[mode].node),
             # a coordinate's spectrum also carries the other, lighter-damped mode: the peak
             # that belongs to this mode is the one nearest its damped frequency
             f"free.{mode}.psd_peak": min(
-                found, key=lambda w: abs(w - damped[mode].damped_frequency)
+                found, key=lambda w: abs(w - damped[mode].damped_frequency_rad_s)
             ),
         }
     lags = input_lags(data.model)
@@ -445,7 +445,7 @@ def _amplitude_search(
         for m in masses
         for J in inertias
     ]
-    H = frequency_response_batch(models, [omega], ["body.bounce", "body.pitch"])[:, 0]
+    H = frequency_response_batch(models, [omega], ["body.bounce", "body.pitch"]).fresp[..., 0]
     shape = (masses.size, inertias.size)
     searches = {}
     for name, phases in phase_sets.items():
@@ -586,7 +586,7 @@ def natural_frequency_reason(row: PrintedRow, ev: Evidence, prefix: str = "") ->
         f"{check.bound:.4f} (κ = {check.kappa:.4f} from Table 2's stiffnesses and lever "
         "arms), which every m, J > 0 obey"
     )
-    ours = ev.undamped[row.about()].frequency
+    ours = ev.undamped[row.about()].frequency_rad_s
     return "; ".join(parts) + f". ridelab's undamped frequency: {ours:.4f} rad/s."
 
 
@@ -680,7 +680,7 @@ def psd_peak_reason(row: PrintedRow, ev: Evidence) -> str:
         f"({', '.join(str(v) for v in matched)} rad/s); ridelab's {duration:.0f} s free "
         f"response from its undamped {mode} shape has {coordinate} peaks at "
         f"{', '.join(f'{w:.3f}' for w in found)} rad/s, {peak:.3f} nearest the mode's ωd = "
-        f"{ev.damped[mode].damped_frequency:.3f} rad/s."
+        f"{ev.damped[mode].damped_frequency_rad_s:.3f} rad/s."
     )
 
 
@@ -958,13 +958,13 @@ def _coupling_figure(reproduction: Reproduction) -> Any:
             "D",
         ),
         (
-            tuple(m.frequency for m in data.modes.undamped),
+            tuple(m.frequency_rad_s for m in data.modes.undamped),
             "ridelab, undamped K φ = ω² M φ",
             "tab:blue",
             "^",
         ),
         (
-            tuple(m.natural_frequency for m in data.modes.modes),
+            tuple(m.natural_frequency_rad_s for m in data.modes.modes),
             "ridelab, |λ| of the damped modes",
             "tab:purple",
             "v",

@@ -75,6 +75,14 @@ class ReportFiles:
     figures: tuple[Path, ...]
     extra: tuple[Path, ...] = ()
 
+    def to_dataframe(self) -> Any:
+        """Return a :class:`pandas.DataFrame` of the files: ``kind`` and ``path``."""
+        import pandas as pd  # heavy: only when a table is asked for
+
+        rows = [("html", self.html), ("json", self.json)]
+        rows += [("figure", path) for path in self.figures] + [("extra", p) for p in self.extra]
+        return pd.DataFrame(rows, columns=["kind", "path"])
+
 
 def json_ready(value: Any) -> Any:
     """Return ``value`` as strict JSON data: NumPy scalars as Python, non-finite floats as None.

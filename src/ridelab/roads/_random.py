@@ -122,9 +122,8 @@ class IsoRoad:
         while samples < last - first + 1:
             samples *= 2
         rng = np.random.default_rng(self.seed)
-        _, left, amplitudes, phases = synthesize(
-            self.spectrum, samples * dx, dx, rng, samples=samples
-        )
+        synthesis = synthesize(self.spectrum, samples * dx, dx, rng, samples=samples)
+        left, amplitudes, phases = synthesis.z, synthesis.amplitudes, synthesis.phases
         k = np.arange(first, last + 1)
         x, wrapped = k * dx, k % samples  # negative distances: the end of the period
         if track_width is None:

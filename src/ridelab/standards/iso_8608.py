@@ -33,6 +33,7 @@ rounding; the profile is periodic with period ``N dx``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -45,6 +46,7 @@ __all__ = [
     "N_MAX",
     "N_MIN",
     "RoughnessSpectrum",
+    "Synthesis",
     "class_spectrum",
     "synthesize",
 ]
@@ -123,6 +125,32 @@ def class_spectrum(road_class: str) -> RoughnessSpectrum:
     return RoughnessSpectrum(gd0=CLASSES[key])
 
 
+@dataclass(frozen=True, eq=False)
+class Synthesis:
+    """A profile synthesised by harmonic superposition, and its harmonics.
+
+    Attributes
+    ----------
+    x, z
+        Distances from 0 [m] and elevations [m], ``(N,)``: one period of the profile.
+    n, amplitudes, phases
+        The harmonics' spatial frequencies ``n_k = k / (N dx)`` [cycles/m], amplitudes
+        ``sqrt(2 Gd dn)`` [m] and phases [rad], ``(N // 2 + 1,)``.
+    """
+
+    x: FloatArray
+    z: FloatArray
+    n: FloatArray
+    amplitudes: FloatArray
+    phases: FloatArray
+
+    def to_dataframe(self) -> Any:
+        """Return the profile as a :class:`pandas.DataFrame`: ``distance``, ``elevation`` [m]."""
+        import pandas as pd  # heavy: only when a table is asked for
+
+        return pd.DataFrame({"distance": self.x, "elevation": self.z})
+
+
 def synthesize(
     spectrum: RoughnessSpectrum,
     length: float,
@@ -130,7 +158,7 @@ def synthesize(
     rng: np.random.Generator,
     *,
     samples: int | None = None,
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+) -> Synthesis:
     """Synthesise a profile of ``spectrum`` by harmonic superposition (module notes).
 
     Parameters
@@ -149,10 +177,8 @@ def synthesize(
 
     Returns
     -------
-    x, z, amplitudes, phases
-        Distances from 0 [m] ``(N,)``, elevations [m] ``(N,)``, and the
-        harmonic amplitudes ``sqrt(2 Gd dn)`` [m] and phases [rad] at
-        ``n_k = k / (N dx)``, ``(N // 2 + 1,)``.
+    Synthesis
+        The profile and the harmonics it sums.
     """
     if not (np.isfinite(dx) and dx > 0):
         raise ParameterError("dx", f"{dx:g} m must be positive")
@@ -175,4 +201,4 @@ def synthesize(
     phases = rng.uniform(0.0, 2.0 * np.pi, size=n.size)
     coefficients = 0.5 * N * amplitudes * np.exp(1j * phases)
     z = np.fft.irfft(coefficients, n=N)
-    return np.arange(N) * dx, z, amplitudes, phases
+    return Synthesis(np.arange(N) * dx, z, n, amplitudes, phases)

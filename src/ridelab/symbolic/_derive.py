@@ -109,6 +109,23 @@ class Derivation:
         """Each parameter's symbol and value [SI]."""
         return {p.symbol: p.value for p in self.parameters}
 
+    def to_dataframe(self) -> Any:
+        """Return every matrix entry as a :class:`pandas.DataFrame`, a row per entry.
+
+        Columns ``matrix`` (``M, C, K, Kr, Cr``), ``row`` (a coordinate), ``column`` (a
+        coordinate or a road input), ``expression`` (SymPy's text) and ``value`` [SI].
+        """
+        import pandas as pd  # heavy: only when a table is asked for
+
+        numeric = self.numeric()
+        rows = []
+        for name, matrix in self.matrices.items():
+            columns = self.inputs if name in ("Kr", "Cr") else self.coordinates
+            for i, row in enumerate(self.coordinates):
+                for j, column in enumerate(columns):
+                    rows.append((name, row, column, str(matrix[i, j]), numeric[name][i, j]))
+        return pd.DataFrame(rows, columns=["matrix", "row", "column", "expression", "value"])
+
     def numeric(self) -> dict[str, np.ndarray]:
         """Return the matrices with the parameter values substituted.
 
