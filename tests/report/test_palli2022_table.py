@@ -382,3 +382,17 @@ def test_the_stiffness_reason_quotes_the_unstable_root_of_the_printed_k(reproduc
     reason = reproduction.row("eq8.K").reason
     assert f"with the preset's m, J: {growth:.4g} 1/s" in reason
     assert f"det K = {np.linalg.det(K):.4g} < 0" in reason
+
+
+def test_a_spectral_peak_is_placed_against_wd_and_wn_as_it_lies():
+    # the paper's bounce pair -1.4145 +- 3.516j: |lambda| = 3.790, its free spectrum peaks
+    # between wd and |lambda|; the pitch pair's (zeta = 0.68) below both
+    from ridelab.report._palli2022 import _placed, free_spectrum_peak
+
+    bounce = complex(-1.4145, 3.516)
+    peak = free_spectrum_peak(bounce)
+    assert bounce.imag < peak < abs(bounce)
+    assert _placed(peak, bounce.imag, abs(bounce)).startswith("between")
+    pitch = complex(-6.7998, 7.366)
+    assert _placed(free_spectrum_peak(pitch), pitch.imag, abs(pitch)).startswith("below")
+    assert _placed(20.0, 7.366, abs(pitch)).startswith("above")

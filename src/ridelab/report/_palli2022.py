@@ -671,17 +671,30 @@ def psd_peak_reason(row: PrintedRow, ev: Evidence) -> str:
     )
     found, peak = ev.free_peaks[mode], ev.ours[str(row.compare)]
     coordinate, duration = f"body.{mode}", ev.data.free[n - 1].time[-1]
+    spectral = free_spectrum_peak(lam)
     return (
         f"the spectrum of a free response from rest of one mode with the paper's own "
-        f"eigenvalue {lam.real} ± {lam.imag}j peaks at {free_spectrum_peak(lam):.3f} rad/s "
-        f"(|X(jω)|², X(s) = (s + 2σ) / (s² + 2σ s + ωn²)), below its ωd = "
-        f"{lam.imag} and |λ| = {wn:.3f} rad/s: with ζ = {zeta:.3f} a spectral peak is not a "
+        f"eigenvalue {lam.real} ± {lam.imag}j peaks at {spectral:.3f} rad/s "
+        f"(|X(jω)|², X(s) = (s + 2σ) / (s² + 2σ s + ωn²)), {_placed(spectral, lam.imag, wn)}: "
+        f"with ζ = {zeta:.3f} a spectral peak is not a "
         f"natural frequency: {row.number()} rad/s confirms none of the ωn{n} it is said to match "
         f"({', '.join(str(v) for v in matched)} rad/s); ridelab's {duration:.0f} s free "
         f"response from its undamped {mode} shape has {coordinate} peaks at "
         f"{', '.join(f'{w:.3f}' for w in found)} rad/s, {peak:.3f} nearest the mode's ωd = "
         f"{ev.damped[mode].damped_frequency_rad_s:.3f} rad/s."
     )
+
+
+def _placed(peak: float, wd: float, wn: float) -> str:
+    """Say where a spectral peak [rad/s] lies against a mode's ``wd`` and ``wn = |lambda|``."""
+    lower, upper = sorted((wd, wn))
+    if peak < lower:
+        where = "below its"
+    elif peak > upper:
+        where = "above its"
+    else:
+        return f"between its ωd = {wd} and |λ| = {wn:.3f} rad/s"
+    return f"{where} ωd = {wd} and |λ| = {wn:.3f} rad/s"
 
 
 def phase_formula_reason(row: PrintedRow, ev: Evidence) -> str:
