@@ -387,6 +387,25 @@ def parse_vehicle(data: dict[str, Any]) -> Vehicle:
         With one line naming the first offending field.
     """
     data = _without_published(data)
+    template = _template_of(data)
+    parsed = _validated(template, data)
+    spec = TEMPLATES[template]
+    body = _body_of(parsed, template, spec.body)
+    corners = {name: _corner_of(name, getattr(parsed, name)) for name in spec.corners}
+    try:
+        return Vehicle(
+            template=template,
+            body=body,
+            name=parsed.name,
+            source=parsed.source,
+            **corners,
+        )
+    except ParameterError as exc:
+        raise VehicleFileError(str(exc)) from None
+
+
+def _template_of(data: dict[str, Any]) -> str:
+    """Return the file's ``model``, checked to be the name of a template."""
     if "model" not in data:
         raise VehicleFileError(f"model: missing; expected one of {', '.join(TEMPLATES)}")
     template = data["model"]
@@ -399,68 +418,65 @@ def parse_vehicle(data: dict[str, Any]) -> Vehicle:
         check_template(template)
     except ParameterError as exc:
         raise VehicleFileError(str(exc)) from None
+    return template
+
+
+def _validated(template: str, data: dict[str, Any]) -> Any:
+    """Return the document validated by the template's file model; errors in one line."""
     try:
-        parsed = _file_model(template).model_validate(data)
+        return _file_model(template).model_validate(data)
     except ValidationError as exc:
         errors = exc.errors()
         # an unknown key is most often a misspelt one that is also reported missing
         first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
         raise VehicleFileError(_describe_error(template, first)) from None
 
-    spec = TEMPLATES[template]
+
+def _body_of(parsed: Any, template: str, fields: tuple[str, ...]) -> Body:
+    """Return the body of a validated file, with the inertias its template's ``fields`` need."""
     try:
         body = Body(
             mass=parsed.body.mass,
-            pitch_inertia=_inertia(parsed.body, "pitch") if "pitch_inertia" in spec.body else None,
-            roll_inertia=_inertia(parsed.body, "roll") if "roll_inertia" in spec.body else None,
+            pitch_inertia=_inertia(parsed.body, "pitch") if "pitch_inertia" in fields else None,
+            roll_inertia=_inertia(parsed.body, "roll") if "roll_inertia" in fields else None,
         )
     except ParameterError as exc:
         raise VehicleFileError(str(exc.within("body"))) from None
-    if "pitch_inertia" in spec.body and body.pitch_inertia is None:
+    if "pitch_inertia" in fields and body.pitch_inertia is None:
         raise VehicleFileError(
             f"body.pitch_inertia: missing (required for a {template}; or give "
             "pitch_radius_of_gyration)"
         )
-    if "roll_inertia" in spec.body and body.roll_inertia is None:
+    if "roll_inertia" in fields and body.roll_inertia is None:
         raise VehicleFileError(
             f"body.roll_inertia: missing (required for a {template}; or give "
             "roll_radius_of_gyration)"
         )
+    return body
 
-    corners = {}
-    for name in spec.corners:
-        table = getattr(parsed, name)
-        values = table.model_dump(exclude={"coil"}, exclude_none=True)
-        try:
-            if table.coil is not None and table.spring_rate is not None:
-                raise VehicleFileError(
-                    f"{name}: give either spring_rate or a [{name}.coil] table, not both"
-                )
-            if table.coil is not None:
-                try:
-                    coil = Coil(**table.coil.model_dump())
-                except ParameterError as exc:
-                    raise exc.within("coil") from None
-                corners[name] = Corner.from_coil(coil, **values)
-            elif table.spring_rate is None:
-                raise VehicleFileError(
-                    f"{name}.spring_rate: missing (or give a [{name}.coil] table); "
-                    f"expected {_expected('spring_rate')}"
-                )
-            else:
-                corners[name] = Corner(**values)
-        except ParameterError as exc:
-            raise VehicleFileError(str(exc.within(name))) from None
+
+def _corner_of(name: str, table: Any) -> Corner:
+    """Return the corner ``name`` of a validated file: a spring rate or a coil, not both."""
+    values = table.model_dump(exclude={"coil"}, exclude_none=True)
     try:
-        return Vehicle(
-            template=template,
-            body=body,
-            name=parsed.name,
-            source=parsed.source,
-            **corners,
-        )
+        if table.coil is not None and table.spring_rate is not None:
+            raise VehicleFileError(
+                f"{name}: give either spring_rate or a [{name}.coil] table, not both"
+            )
+        if table.coil is not None:
+            try:
+                coil = Coil(**table.coil.model_dump())
+            except ParameterError as exc:
+                raise exc.within("coil") from None
+            return Corner.from_coil(coil, **values)
+        if table.spring_rate is None:
+            raise VehicleFileError(
+                f"{name}.spring_rate: missing (or give a [{name}.coil] table); "
+                f"expected {_expected('spring_rate')}"
+            )
+        return Corner(**values)
     except ParameterError as exc:
-        raise VehicleFileError(str(exc)) from None
+        raise VehicleFileError(str(exc.within(name))) from None
 
 
 def _read_toml(path: Path) -> dict[str, Any]:
@@ -506,8 +522,7 @@ def read_vehicle_file(path: str | Path) -> Vehicle:
 
 def _parse_file(path: Path, data: dict[str, Any]) -> Vehicle | Structure:
     """Return a file's vehicle, or its user-defined model's parts; errors name the file."""
-    # only a user-defined model file needs its parser: building its pydantic models would
-    # add about 15 ms to every `import ridelab` (and CLI call)
+    # start-up time: building its pydantic models adds ~8 ms to every `import ridelab`
     from ._model_files import parse_structure
 
     try:

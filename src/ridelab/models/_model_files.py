@@ -151,66 +151,71 @@ def parse_structure(data: dict[str, Any]) -> Structure:
         first = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
         raise VehicleFileError(_describe(data, first)) from None
 
-    def quantity(name: str, value: float | None, symbol: str, unit: str) -> Quantity | None:
-        return None if value is None else Quantity(name, value, _identifier(symbol), unit)
-
     try:
-        bodies = []
-        for name, body in parsed.bodies.items():
-            points = tuple(
-                Point(
-                    point,
-                    quantity(
-                        f"bodies.{name}.points.{point}.x", p.x or None, f"x_{name}_{point}", "m"
-                    ),
-                    quantity(
-                        f"bodies.{name}.points.{point}.y", p.y or None, f"y_{name}_{point}", "m"
-                    ),
-                )
-                for point, p in body.points.items()
-            )
-            bodies.append(
-                RigidBody(
-                    name,
-                    tuple(body.coordinates),
-                    quantity(f"bodies.{name}.mass", body.mass, f"m_{name}", "kg"),
-                    quantity(
-                        f"bodies.{name}.pitch_inertia", body.pitch_inertia, f"J_{name}_y", "kg*m^2"
-                    ),
-                    quantity(
-                        f"bodies.{name}.roll_inertia", body.roll_inertia, f"J_{name}_x", "kg*m^2"
-                    ),
-                    points,
-                )
-            )
-        inputs = tuple(
-            RoadPoint(
-                f"{name}.road",
-                quantity(f"roads.{name}.x", r.x or None, f"x_r_{name}", "m"),
-                quantity(f"roads.{name}.y", r.y or None, f"y_r_{name}", "m"),
-            )
-            for name, r in parsed.roads.items()
-        )
-        connections: list[Connection | AntiRollBar] = []
-        for i, c in enumerate(parsed.connections):
-            where = f"connections[{i + 1}] ({c.name})"
-            if c.stiffness is None and c.damping is None:
-                raise ModelError(f"{where}: give a stiffness, a damping or both")
-            connections.append(
-                Connection(
-                    c.name,
-                    c.kind,
-                    c.upper,
-                    c.lower,
-                    quantity(f"{c.name}.stiffness", c.stiffness, f"k_{c.name}", "N/m"),
-                    quantity(f"{c.name}.damping", c.damping, f"c_{c.name}", "N*s/m"),
-                )
-            )
-        for bar in parsed.anti_roll_bars:
-            stiffness = quantity(f"{bar.name}.stiffness", bar.stiffness, f"k_{bar.name}", "N*m/rad")
-            assert stiffness is not None
-            connections.append(AntiRollBar(bar.name, bar.left, bar.right, stiffness))
+        bodies = tuple(_body(name, body) for name, body in parsed.bodies.items())
+        inputs = tuple(_road(name, r) for name, r in parsed.roads.items())
+        connections = _connections(parsed.connections, parsed.anti_roll_bars)
         outputs = tuple(Output(o.name, o.upper, o.lower) for o in parsed.outputs)
-        return Structure(parsed.name, "", tuple(bodies), inputs, tuple(connections), outputs)
+        return Structure(parsed.name, "", bodies, inputs, connections, outputs)
     except ModelError as exc:
         raise VehicleFileError(str(exc)) from None
+
+
+def _parameter(name: str, value: float | None, symbol: str, unit: str) -> Quantity | None:
+    """Return the parameter ``name`` with its symbol made an identifier, None if not given."""
+    return None if value is None else Quantity(name, value, _identifier(symbol), unit)
+
+
+def _body(name: str, body: _BodyFile) -> RigidBody:
+    """Return the rigid body ``name`` of a validated file, with its points."""
+    points = tuple(
+        Point(
+            point,
+            _parameter(f"bodies.{name}.points.{point}.x", p.x or None, f"x_{name}_{point}", "m"),
+            _parameter(f"bodies.{name}.points.{point}.y", p.y or None, f"y_{name}_{point}", "m"),
+        )
+        for point, p in body.points.items()
+    )
+    return RigidBody(
+        name,
+        tuple(body.coordinates),
+        _parameter(f"bodies.{name}.mass", body.mass, f"m_{name}", "kg"),
+        _parameter(f"bodies.{name}.pitch_inertia", body.pitch_inertia, f"J_{name}_y", "kg*m^2"),
+        _parameter(f"bodies.{name}.roll_inertia", body.roll_inertia, f"J_{name}_x", "kg*m^2"),
+        points,
+    )
+
+
+def _road(name: str, road: _PointFile) -> RoadPoint:
+    """Return the road input ``name.road`` of a validated file."""
+    return RoadPoint(
+        f"{name}.road",
+        _parameter(f"roads.{name}.x", road.x or None, f"x_r_{name}", "m"),
+        _parameter(f"roads.{name}.y", road.y or None, f"y_r_{name}", "m"),
+    )
+
+
+def _connections(
+    springs: list[_ConnectionFile], bars: list[_BarFile]
+) -> tuple[Connection | AntiRollBar, ...]:
+    """Return the connections of a validated file, then its anti-roll bars."""
+    connections: list[Connection | AntiRollBar] = []
+    for i, c in enumerate(springs):
+        where = f"connections[{i + 1}] ({c.name})"
+        if c.stiffness is None and c.damping is None:
+            raise ModelError(f"{where}: give a stiffness, a damping or both")
+        connections.append(
+            Connection(
+                c.name,
+                c.kind,
+                c.upper,
+                c.lower,
+                _parameter(f"{c.name}.stiffness", c.stiffness, f"k_{c.name}", "N/m"),
+                _parameter(f"{c.name}.damping", c.damping, f"c_{c.name}", "N*s/m"),
+            )
+        )
+    for bar in bars:
+        stiffness = _parameter(f"{bar.name}.stiffness", bar.stiffness, f"k_{bar.name}", "N*m/rad")
+        assert stiffness is not None
+        connections.append(AntiRollBar(bar.name, bar.left, bar.right, stiffness))
+    return tuple(connections)
