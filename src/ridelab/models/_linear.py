@@ -512,11 +512,8 @@ def assemble(
     (1000.0, 1000.0, 10.0)
     """
     n, m = len(coordinates), len(inputs)
-    M = np.zeros((n, n))
-    C = np.zeros((n, n))
-    K = np.zeros((n, n))
-    Kr = np.zeros((n, m))
-    Cr = np.zeros((n, m))
+    M, C, K = (np.zeros((n, n)) for _ in range(3))
+    Kr, Cr = (np.zeros((n, m)) for _ in range(2))
     for inertia in inertias:
         a = _frozen(inertia.velocity_map, (n,), f"{inertia.label}.velocity_map")
         M += inertia.value * np.outer(a, a)

@@ -116,11 +116,43 @@ def lagrange_equations(
     n, m = len(q), len(r)
     if n == 0:
         raise ModelError("Lagrange's equations need at least one coordinate")
-    # plain symbols stand for q, q', q'', r, r', r'' while the linear form is read off
-    stand_in = {
+    stand_in = _stand_ins(q, r)
+    residual = _residual(T - U, D, q, _replacements(q, r, stand_in, time), time)
+    variables = [*stand_in["a"], *stand_in["v"], *stand_in["q"], *stand_in["w"], *stand_in["r"]]
+    blocks = _linear_blocks(residual, stand_in, variables, time)
+    static = -residual.subs(dict.fromkeys(variables, 0))
+    M, C, K = blocks["a"], blocks["v"], blocks["q"]
+    Kr, Cr = -blocks["r"], -blocks["w"]
+    if m == 0:
+        Kr = Cr = sp.zeros(n, 0)
+    return LagrangeEquations(
+        coordinates=tuple(q),
+        inputs=tuple(r),
+        equations=_equations(q, r, (M, C, K, Kr, Cr), static, time),
+        M=sp.ImmutableMatrix(M),
+        C=sp.ImmutableMatrix(C),
+        K=sp.ImmutableMatrix(K),
+        Kr=sp.ImmutableMatrix(Kr),
+        Cr=sp.ImmutableMatrix(Cr),
+        static=sp.ImmutableMatrix(static),
+    )
+
+
+def _stand_ins(q: list[sp.Expr], r: list[sp.Expr]) -> dict[str, tuple[sp.Symbol, ...]]:
+    """Return plain symbols that stand for q, q', q'' (q, v, a) and r, r', r'' (r, w, x).
+
+    They replace the functions of time while the linear form is read off.
+    """
+    return {
         name: sp.symbols(f"_{name}0:{len(funcs)}", real=True)
         for name, funcs in (("q", q), ("v", q), ("a", q), ("r", r), ("w", r), ("x", r))
     }
+
+
+def _replacements(
+    q: list[sp.Expr], r: list[sp.Expr], stand_in: dict[str, tuple[sp.Symbol, ...]], time: sp.Symbol
+) -> dict[sp.Expr, sp.Symbol]:
+    """Map each coordinate and input, and their first two derivatives, to its stand-in."""
     replacements = {}
     for f, a, v, s in zip(q, stand_in["a"], stand_in["v"], stand_in["q"], strict=True):
         replacements[f.diff(time, 2)] = a
@@ -130,15 +162,35 @@ def lagrange_equations(
         replacements[f.diff(time, 2)] = x
         replacements[f.diff(time)] = w
         replacements[f] = s
+    return replacements
 
-    L = T - U
+
+def _residual(
+    L: sp.Expr, D: sp.Expr, q: list[sp.Expr], replacements: dict, time: sp.Symbol
+) -> sp.Matrix:
+    """Return ``d/dt (dL/dq') - dL/dq + dD/dq'`` of each coordinate, in the stand-ins."""
     residuals = []
     for f in q:
         rate = f.diff(time)
         lhs = sp.diff(L, rate).diff(time) - sp.diff(L, f) + sp.diff(D, rate)
         residuals.append(sp.expand(_replace(lhs, replacements)))
-    variables = [*stand_in["a"], *stand_in["v"], *stand_in["q"], *stand_in["w"], *stand_in["r"]]
-    residual = sp.Matrix(residuals)
+    return sp.Matrix(residuals)
+
+
+def _linear_blocks(
+    residual: sp.Matrix,
+    stand_in: dict[str, tuple[sp.Symbol, ...]],
+    variables: list[sp.Symbol],
+    time: sp.Symbol,
+) -> dict[str, sp.Matrix]:
+    """Return the Jacobian of the residual in each group of stand-ins, checked to be constant.
+
+    Raises
+    ------
+    ModelError
+        If the residual holds another function of time, needs ``r''``, is not linear, or
+        its mass, damping or stiffness block depends on time.
+    """
     strangers = residual.atoms(AppliedUndef)
     if strangers:
         raise ModelError(
@@ -151,20 +203,26 @@ def lagrange_equations(
     blocks = {}
     for name in ("a", "v", "q", "w", "r"):
         block = residual.jacobian(sp.Matrix(stand_in[name])) if stand_in[name] else None
-        blocks[name] = block if block is not None else sp.zeros(n, 0)
+        blocks[name] = block if block is not None else sp.zeros(residual.rows, 0)
         if blocks[name].free_symbols & set(variables):
             raise ModelError(
                 "the equations of motion are not linear in the coordinates and inputs: "
                 "the energies must be quadratic forms (linearise about the equilibrium first)"
             )
-    zero_q = dict.fromkeys(variables, 0)
-    static = -residual.subs(zero_q)
-    M, C, K = blocks["a"], blocks["v"], blocks["q"]
-    Kr, Cr = -blocks["r"], -blocks["w"]
-    if m == 0:
-        Kr = Cr = sp.zeros(n, 0)
-    if M.free_symbols & {time} or K.free_symbols & {time} or C.free_symbols & {time}:
+    if any(blocks[name].free_symbols & {time} for name in ("a", "q", "v")):
         raise ModelError("the energies depend on time other than through the coordinates")
+    return blocks
+
+
+def _equations(
+    q: list[sp.Expr],
+    r: list[sp.Expr],
+    matrices: tuple[sp.Matrix, ...],
+    static: sp.Matrix,
+    time: sp.Symbol,
+) -> tuple[sp.Eq, ...]:
+    """Return ``M q'' + C q' + K q = Kr r + Cr r' + static``, row by row, unevaluated."""
+    M, C, K, Kr, Cr = matrices
     qq, vv, aa = (
         sp.Matrix(q),
         sp.Matrix([f.diff(time) for f in q]),
@@ -172,19 +230,8 @@ def lagrange_equations(
     )
     rr, ww = sp.Matrix(r), sp.Matrix([f.diff(time) for f in r])
     lhs = M * aa + C * vv + K * qq
-    rhs = (Kr * rr + Cr * ww if m else sp.zeros(n, 1)) + static
-    equations = tuple(sp.Eq(lhs[i], rhs[i], evaluate=False) for i in range(n))
-    return LagrangeEquations(
-        coordinates=tuple(q),
-        inputs=tuple(r),
-        equations=equations,
-        M=sp.ImmutableMatrix(M),
-        C=sp.ImmutableMatrix(C),
-        K=sp.ImmutableMatrix(K),
-        Kr=sp.ImmutableMatrix(Kr),
-        Cr=sp.ImmutableMatrix(Cr),
-        static=sp.ImmutableMatrix(static),
-    )
+    rhs = (Kr * rr + Cr * ww if r else sp.zeros(len(q), 1)) + static
+    return tuple(sp.Eq(lhs[i], rhs[i], evaluate=False) for i in range(len(q)))
 
 
 def _replace(expression: sp.Expr, replacements: dict) -> sp.Expr:
