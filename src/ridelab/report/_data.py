@@ -466,27 +466,34 @@ class ReportData:
         }
 
 
-def _resolve(
-    model_or_vehicle: Any,
-) -> tuple[LinearModel, Structure | None, Published, dict[str, str]]:
+@dataclass(frozen=True, eq=False)
+class _Subject:
+    """What a report is of: the model, its parts, its published values, its citation."""
+
+    model: LinearModel
+    structure: Structure | None
+    published: Published = field(default_factory=Published)
+    source: str = ""
+    description: str = ""
+
+
+def _resolve(model_or_vehicle: Any) -> _Subject:
     """Return the model, its structure, its published values and its description."""
-    info = {"source": "", "description": ""}
     if model_or_vehicle is None or isinstance(model_or_vehicle, str | Path):
         structure = load_structure(model_or_vehicle)
         model = load_model(model_or_vehicle)
         published = published_values(model_or_vehicle)
-        if structure.template:
-            vehicle = load_vehicle(model_or_vehicle)
-            info = {"source": vehicle.source, "description": _description(model_or_vehicle)}
-        return model, structure, published, info
+        if not structure.template:
+            return _Subject(model, structure, published)
+        vehicle = load_vehicle(model_or_vehicle)
+        return _Subject(model, structure, published, vehicle.source, _description(model_or_vehicle))
     if isinstance(model_or_vehicle, Vehicle):
         structure = template_structure(model_or_vehicle)
-        info["source"] = model_or_vehicle.source
-        return lower(structure), structure, Published(), info
+        return _Subject(lower(structure), structure, source=model_or_vehicle.source)
     if isinstance(model_or_vehicle, Structure):
-        return lower(model_or_vehicle), model_or_vehicle, Published(), info
+        return _Subject(lower(model_or_vehicle), model_or_vehicle)
     if isinstance(model_or_vehicle, LinearModel):
-        return model_or_vehicle, None, Published(), info
+        return _Subject(model_or_vehicle, None)
     raise ParameterError(
         "vehicle",
         f"cannot report on a {type(model_or_vehicle).__name__}: expected a preset name, a "
@@ -844,9 +851,35 @@ def report_data(
     step = progress or (lambda name: None)
     if road is None and speed is None:
         road, speed = DEFAULT_ROAD, DEFAULT_SPEED
-    elif speed is None:
+    _check_request(road, speed, points, free_duration, road_duration)
+    step("modes")
+    subject = _resolve(model_or_vehicle)
+    model, modes = subject.model, modal_analysis(subject.model)
+    rows = compare_published(modes, subject.published)  # a bad table fails before the work
+    step("free responses")
+    free = _free_responses(model, modes, free_duration)
+    step("road response")
+    road_section = _road_section(model, road, float(speed), rear_phase, road_duration)
+    step("frequency responses")
+    frequency = _frequency_section(model, modes, float(speed), points)
+    step("ride metrics")
+    ride = _ride_section(model, ride_classes, ride_speeds)
+    return _gathered(subject, modes, rows, free, road_section, frequency, ride)
+
+
+def _check_request(
+    road: Any, speed: float | None, points: int, free_duration: float, road_duration: float
+) -> None:
+    """Check a report's road, speed, points and durations before any work (see report_data).
+
+    Raises
+    ------
+    ParameterError
+        Naming the first bad one.
+    """
+    if speed is None:
         raise ParameterError("speed", "missing; a road needs a speed, e.g. 50km/h")
-    elif road is None:
+    if road is None:
         raise ParameterError("speed", "given without a road")
     if not (np.isfinite(speed) and speed > 0):
         raise ParameterError("speed", f"{speed:g} m/s must be positive")
@@ -858,32 +891,32 @@ def report_data(
     if isinstance(road, str):
         parse_road(road)  # a bad spec fails before any work
 
-    step("modes")
-    model, structure, published, info = _resolve(model_or_vehicle)
-    modes = modal_analysis(model)
-    rows = compare_published(modes, published)
-    step("free responses")
-    free = _free_responses(model, modes, free_duration)
-    step("road response")
-    road_section = _road_section(model, road, float(speed), rear_phase, road_duration)
-    step("frequency responses")
-    frequency = _frequency_section(model, modes, float(speed), points)
-    step("ride metrics")
-    ride = _ride_section(model, ride_classes, ride_speeds)
+
+def _gathered(
+    subject: _Subject,
+    modes: ModalAnalysis,
+    published: tuple[PublishedRow, ...],
+    free: tuple[FreeResponse, ...],
+    road: RoadSection,
+    frequency: FrequencySection,
+    ride: RideSection,
+) -> ReportData:
+    """Return the report's numbers: the subject's description beside each section."""
+    model = subject.model
     return ReportData(
         name=model.name,
         template=model.template,
-        source=info["source"],
-        description=info["description"],
-        parameters=_parameters(model, structure),
+        source=subject.source,
+        description=subject.description,
+        parameters=_parameters(model, subject.structure),
         model=model,
-        structure=structure,
+        structure=subject.structure,
         modes=modes,
         free=free,
-        road=road_section,
+        road=road,
         frequency=frequency,
         ride=ride,
-        published=rows,
-        published_source=published.source,
-        published_tolerance=published.tolerance if published.values else 0.0,
+        published=published,
+        published_source=subject.published.source,
+        published_tolerance=subject.published.tolerance if subject.published.values else 0.0,
     )
