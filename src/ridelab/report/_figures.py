@@ -150,6 +150,48 @@ def _point_motion(body: _Body, shape: np.ndarray, x: float) -> float:
     return float(z - x * theta)
 
 
+@dataclass(frozen=True)
+class _Look:
+    """How the links and bodies are drawn: at rest (grey, dashed) or in the mode."""
+
+    moved: bool
+    colour: str
+    style: str
+    width: float
+
+
+#: The equilibrium, then the mode over it.
+_LOOKS = (_Look(False, "0.75", "--", 1.5), _Look(True, "tab:blue", "-", 3.0))
+
+
+@dataclass(frozen=True, eq=False)
+class _Pose:
+    """Where the bodies and roads of a layout are drawn in one mode."""
+
+    layout: _Layout
+    shape: np.ndarray  # the mode shape, normalised
+    scale: float  # drawing height per metre of point motion, the largest 0.35 [1/m]
+
+    def height(self, name: str, x: float, moved: bool) -> float:
+        """Drawing height of a road, or of the point at local ``x`` [m] of a body."""
+        if name in self.layout.roads:
+            return 0.0
+        body = self.layout.bodies[name]
+        return body.level + (self.scale * _point_motion(body, self.shape, x) if moved else 0.0)
+
+    def where(self, name: str, x: float) -> float:
+        """Position along x [m] of a road, or of the point at local ``x`` [m] of a body."""
+        if name in self.layout.roads:
+            return self.layout.roads[name]
+        return self.layout.bodies[name].x0 + x
+
+
+def _pose(layout: _Layout, shape: np.ndarray) -> _Pose:
+    """Scale a mode so that its largest point motion is drawn 0.35 high."""
+    motions = [_point_motion(b, shape, x) for b in layout.bodies.values() for x in b.points]
+    return _Pose(layout, shape, 0.35 / max(max(abs(m) for m in motions), 1e-12))
+
+
 def mode_shapes_figure(data: ReportData) -> Any:
     """Return a side view of the bodies and wheels in each undamped mode.
 
@@ -172,107 +214,13 @@ def mode_shapes_figure(data: ReportData) -> Any:
     low, high = min([*xs, -0.5]), max([*xs, 0.5])
     span = high - low
     top = max(b.level for b in layout.bodies.values())
-    has_roll = any(c.endswith(".roll") for c in data.model.coordinates)
-    for ax, mode in zip(axes, modes, strict=False):
-        shape = mode.normalized_shape()
-        motions = [_point_motion(b, shape, x) for b in layout.bodies.values() for x in b.points]
-        scale = 0.35 / max(max(abs(m) for m in motions), 1e-12)
-
-        def height(
-            name: str, x: float, moved: bool, shape: np.ndarray = shape, scale: float = scale
-        ) -> float:
-            if name in layout.roads:
-                return 0.0
-            body = layout.bodies[name]
-            return body.level + (scale * _point_motion(body, shape, x) if moved else 0.0)
-
-        def where(name: str, x: float) -> float:
-            return layout.roads[name] if name in layout.roads else layout.bodies[name].x0 + x
-
-        left, right = low, high
-        ax.axhline(0.0, color="0.4", linewidth=1.0)
-        for x in layout.roads.values():
-            ax.plot([x], [0.0], marker="^", color="0.4", markersize=7)
-        for moved, colour, style, width in (
-            (False, "0.75", "--", 1.5),
-            (True, "tab:blue", "-", 3.0),
-        ):
-            for (a, xa), (b, xb) in layout.links:
-                ax.plot(
-                    [where(a, xa), where(b, xb)],
-                    [height(a, xa, moved), height(b, xb, moved)],
-                    color="0.6" if moved else "0.85",
-                    linewidth=0.8,
-                    zorder=1,
-                )
-            for body in layout.bodies.values():
-                if body.pitch is not None and len(body.points) > 1:
-                    x = np.array([body.points[0], body.points[-1]])
-                    y = [height(body.name, v, moved) for v in x]
-                    ax.plot(
-                        body.x0 + x, y, color=colour, linestyle=style, linewidth=width, zorder=3
-                    )
-                else:
-                    y = height(body.name, 0.0, moved)
-                    ax.plot(
-                        [body.x0],
-                        [y],
-                        marker="s",
-                        markersize=10,
-                        color=colour,
-                        linestyle="none",
-                        alpha=0.9 if moved else 0.6,
-                        zorder=3,
-                    )
-                if not moved:  # name each body once, beside its equilibrium
-                    ax.annotate(
-                        body.name,
-                        (body.x0 + body.points[-1], body.level),
-                        xytext=(8, -3),
-                        textcoords="offset points",
-                        fontsize=8,
-                        color="0.35",
-                    )
-                if moved and body.pitch is not None and body.vertical is not None:
-                    z, theta = shape[body.vertical], shape[body.pitch]
-                    node = body.x0 + z / theta if theta != 0 else np.inf
-                    if abs(node - (low + high) / 2) <= 1.5 * span:  # near enough to draw
-                        left, right = min(left, node), max(right, node)
-                        ax.plot([node], [body.level], "x", color="tab:red", ms=9, zorder=4)
-                        ends = (body.points[0], body.points[-1])
-                        nearest = min(ends, key=lambda x: abs(body.x0 + x - node))
-                        if not ends[0] <= node - body.x0 <= ends[1]:  # extend the body to it
-                            ax.plot(
-                                [body.x0 + nearest, node],
-                                [height(body.name, nearest, True), body.level],
-                                color="tab:red",
-                                linestyle=":",
-                                linewidth=1.0,
-                            )
-                        ax.annotate(
-                            f"node {node - body.x0:+.3g} m",
-                            (node, body.level),
-                            xytext=(4, -14),
-                            textcoords="offset points",
-                            color="tab:red",
-                            fontsize=8,
-                        )
-                    elif np.isfinite(node):
-                        ax.text(
-                            0.99,
-                            0.04,
-                            f"{body.name} node at {node - body.x0:+.3g} m (off the drawing)",
-                            transform=ax.transAxes,
-                            ha="right",
-                            fontsize=8,
-                            color="tab:red",
-                        )
+    for i, (ax, mode) in enumerate(zip(axes, modes, strict=False)):
+        nodes = _draw_mode(ax, _pose(layout, mode.normalized_shape()), low, high)
         ax.set_title(
-            f"mode {modes.index(mode) + 1}: {mode.label}, {mode.frequency:.4g} rad/s "
-            f"({mode.frequency_hz:.3g} Hz)",
+            f"mode {i + 1}: {mode.label}, {mode.frequency:.4g} rad/s ({mode.frequency_hz:.3g} Hz)",
             fontsize=10,
         )
-        ax.set_xlim(left - 0.1 * span, right + 0.1 * span)
+        ax.set_xlim(min([low, *nodes]) - 0.1 * span, max([high, *nodes]) + 0.1 * span)
         ax.set_ylim(-0.3, top + 0.6)
         ax.set_yticks([])
         ax.set_xlabel("x from the centre of mass [m], front to the right")
@@ -280,9 +228,110 @@ def mode_shapes_figure(data: ReportData) -> Any:
             ax.spines[side].set_visible(False)
     for ax in axes[n:]:
         ax.set_visible(False)
-    if has_roll:
+    if any(c.endswith(".roll") for c in data.model.coordinates):
         figure.suptitle("side view (roll not drawn)", fontsize=9)
     return figure
+
+
+def _draw_mode(ax: Any, pose: _Pose, low: float, high: float) -> list[float]:
+    """Draw the road, then the equilibrium and the mode; return the nodes drawn [m].
+
+    ``low`` and ``high`` [m] are the extent of the drawing without the nodes.
+    """
+    ax.axhline(0.0, color="0.4", linewidth=1.0)
+    for x in pose.layout.roads.values():
+        ax.plot([x], [0.0], marker="^", color="0.4", markersize=7)
+    nodes = []
+    for look in _LOOKS:
+        for (a, xa), (b, xb) in pose.layout.links:
+            ax.plot(
+                [pose.where(a, xa), pose.where(b, xb)],
+                [pose.height(a, xa, look.moved), pose.height(b, xb, look.moved)],
+                color="0.6" if look.moved else "0.85",
+                linewidth=0.8,
+                zorder=1,
+            )
+        for body in pose.layout.bodies.values():
+            _draw_body(ax, pose, body, look)
+            if not look.moved:  # name each body once, beside its equilibrium
+                ax.annotate(
+                    body.name,
+                    (body.x0 + body.points[-1], body.level),
+                    xytext=(8, -3),
+                    textcoords="offset points",
+                    fontsize=8,
+                    color="0.35",
+                )
+            node = _draw_node(ax, pose, body, low, high) if look.moved else None
+            if node is not None:
+                nodes.append(node)
+    return nodes
+
+
+def _draw_body(ax: Any, pose: _Pose, body: _Body, look: _Look) -> None:
+    """Draw a body that pitches as a bar between its end points, any other as a block."""
+    if body.pitch is not None and len(body.points) > 1:
+        x = np.array([body.points[0], body.points[-1]])
+        y = [pose.height(body.name, v, look.moved) for v in x]
+        ax.plot(
+            body.x0 + x, y, color=look.colour, linestyle=look.style, linewidth=look.width, zorder=3
+        )
+        return
+    ax.plot(
+        [body.x0],
+        [pose.height(body.name, 0.0, look.moved)],
+        marker="s",
+        markersize=10,
+        color=look.colour,
+        linestyle="none",
+        alpha=0.9 if look.moved else 0.6,
+        zorder=3,
+    )
+
+
+def _draw_node(ax: Any, pose: _Pose, body: _Body, low: float, high: float) -> float | None:
+    """Mark the node of a body that bounces and pitches; return it [m] if it is drawn.
+
+    A node beyond the body is joined to it by a dotted line; one too far to draw
+    (more than 1.5 times the drawing's extent ``low`` to ``high`` from its middle) is
+    written in a corner instead.
+    """
+    if body.vertical is None or body.pitch is None:  # it has no node
+        return None
+    z, theta = pose.shape[body.vertical], pose.shape[body.pitch]
+    node = body.x0 + z / theta if theta != 0 else np.inf
+    if abs(node - (low + high) / 2) <= 1.5 * (high - low):  # near enough to draw
+        ax.plot([node], [body.level], "x", color="tab:red", ms=9, zorder=4)
+        ends = (body.points[0], body.points[-1])
+        nearest = min(ends, key=lambda x: abs(body.x0 + x - node))
+        if not ends[0] <= node - body.x0 <= ends[1]:  # extend the body to it
+            ax.plot(
+                [body.x0 + nearest, node],
+                [pose.height(body.name, nearest, True), body.level],
+                color="tab:red",
+                linestyle=":",
+                linewidth=1.0,
+            )
+        ax.annotate(
+            f"node {node - body.x0:+.3g} m",
+            (node, body.level),
+            xytext=(4, -14),
+            textcoords="offset points",
+            color="tab:red",
+            fontsize=8,
+        )
+        return node
+    if np.isfinite(node):
+        ax.text(
+            0.99,
+            0.04,
+            f"{body.name} node at {node - body.x0:+.3g} m (off the drawing)",
+            transform=ax.transAxes,
+            ha="right",
+            fontsize=8,
+            color="tab:red",
+        )
+    return None
 
 
 #: Most samples of a signal drawn: more add nothing at a figure's resolution but time.
