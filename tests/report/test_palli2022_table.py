@@ -258,7 +258,10 @@ def test_the_natural_frequency_reason_quotes_the_coupling_bound():
     table = _table(
         rows, eigenvalues=eigenvalues, frequency_pairs=[{"name": "P", "rows": ["wn1", "wn2"]}]
     )
-    undamped = {"bounce": SimpleNamespace(frequency=0.8), "pitch": SimpleNamespace(frequency=2.1)}
+    undamped = {
+        "bounce": SimpleNamespace(frequency_rad_s=0.8),
+        "pitch": SimpleNamespace(frequency_rad_s=2.1),
+    }
     ev = _evidence(table, K, undamped=MappingProxyType(undamped))
     first = natural_frequency_reason(table.row("wn1"), ev)
     assert f"|λ| = √(0.3² + 0.95²) = {np.hypot(0.3, 0.95):.4f} rad/s, not 0.9" in first

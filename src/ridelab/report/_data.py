@@ -533,16 +533,17 @@ def _free_responses(
     coordinates = model.coordinates
     responses = []
     for number, mode in enumerate(modes.undamped, start=1):
-        if not mode.frequency > 0:
+        if not mode.frequency_rad_s > 0:
             continue
-        q0, qdot0 = mode_initial_state(model, number, modes=modes)
+        start = mode_initial_state(model, number, modes=modes)
+        q0, qdot0 = start.q0, start.qdot0
         result = simulate(model, t, q0=q0, qdot0=qdot0, outputs=coordinates)
         spectra, peaks = [], {}
         frequency = None
         for label, y in zip(coordinates, result.outputs, strict=True):
             # a free response is a transient: a boxcar keeps its energy, no detrending
             spectrum = psd(y, 1.0 / dt, window="boxcar", detrend=False)
-            frequency = spectrum.frequency
+            frequency = spectrum.frequency_hz
             spectra.append(spectrum.density)
             peaks[label] = tuple(float(f) for f in psd_peaks(spectrum))
         assert frequency is not None
@@ -552,7 +553,7 @@ def _free_responses(
             FreeResponse(
                 mode=number,
                 label=mode.label,
-                frequency=mode.frequency,
+                frequency=mode.frequency_rad_s,
                 dominant=coordinates[int(np.argmax(np.abs(shape)))],
                 initial=tuple(float(v) for v in q0),
                 time=result.time,
@@ -603,20 +604,17 @@ def _road_section(
         lags = input_lags(model)
         exact = road.wavenumber * lags  # a tyre d behind the front one: k d later in phase
         phases = tuple(float(p) for p in exact)
-        amplitude, phase = harmonic_steady_state(
-            model, frequency, road.amplitude, exact, coordinates
-        )
+        state = harmonic_steady_state(model, frequency, road.amplitude, exact, coordinates)
         steady = {
-            c: (float(a), float(p)) for c, a, p in zip(coordinates, amplitude, phase, strict=True)
+            c: (float(a), float(p))
+            for c, a, p in zip(coordinates, state.amplitude, state.phase, strict=True)
         }
         if rear_phase is not None:
             explicit = np.where(lags > 0, rear_phase, 0.0)
-            amplitude, phase = harmonic_steady_state(
-                model, frequency, road.amplitude, explicit, coordinates
-            )
+            state = harmonic_steady_state(model, frequency, road.amplitude, explicit, coordinates)
             steady_rear = {
                 c: (float(a), float(p))
-                for c, a, p in zip(coordinates, amplitude, phase, strict=True)
+                for c, a, p in zip(coordinates, state.amplitude, state.phase, strict=True)
             }
             inputs = wheel_inputs(model, road, speed, t, rear_phase=rear_phase)
             outputs_rear = simulate(model, t, inputs, outputs=coordinates).outputs
@@ -667,11 +665,11 @@ def _frequency_section(
     omega = 2.0 * np.pi * f
     outputs = body_outputs(model)
     response = frequency_response(model, omega, outputs)
-    H = response.H
+    H = np.moveaxis(response.fresp, -1, 0)  # (frequency, output, input), as the section keeps it
     inputs = tuple(model.inputs)
     if model.input_positions and model.n_inputs > 1:
         road = road_frequency_response(model, omega, speed, outputs)
-        H = np.concatenate([H, road.H], axis=2)
+        H = np.concatenate([H, np.moveaxis(road.fresp, -1, 0)], axis=2)
         inputs = (*inputs, "road")
     magnitude = np.abs(H)
     peaks = {
@@ -752,7 +750,11 @@ def published_value(modes: ModalAnalysis, value: PublishedValue) -> float | None
                 f"{did_you_mean(coordinate, list(modes.coordinates))}"
             )
         return float(mode.normalized_shape()[modes.coordinates.index(coordinate)])
-    return {"frequency": mode.frequency, "frequency_hz": mode.frequency_hz, "node": mode.node}[what]
+    return {
+        "frequency": mode.frequency_rad_s,
+        "frequency_hz": mode.frequency_hz,
+        "node": mode.node,
+    }[what]
 
 
 def compare_published(modes: ModalAnalysis, published: Published) -> tuple[PublishedRow, ...]:
