@@ -217,7 +217,8 @@ def mode_shapes_figure(data: ReportData) -> Any:
     for i, (ax, mode) in enumerate(zip(axes, modes, strict=False)):
         nodes = _draw_mode(ax, _pose(layout, mode.normalized_shape()), low, high)
         ax.set_title(
-            f"mode {i + 1}: {mode.label}, {mode.frequency_rad_s:.4g} rad/s ({mode.frequency_hz:.3g} Hz)",
+            f"mode {i + 1}: {mode.label}, {mode.frequency_rad_s:.4g} rad/s "
+            f"({mode.frequency_hz:.3g} Hz)",
             fontsize=10,
         )
         ax.set_xlim(min([low, *nodes]) - 0.1 * span, max([high, *nodes]) + 0.1 * span)
