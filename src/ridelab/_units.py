@@ -12,7 +12,7 @@ from typing import Any
 
 from ._errors import ParameterError
 
-__all__ = ["format_si", "to_si"]
+__all__ = ["format_si", "to_si", "to_si_in"]
 
 #: Quantity kinds: the SI unit a value is converted to, and a word for messages.
 KINDS: dict[str, tuple[str, str]] = {
@@ -49,6 +49,24 @@ SI_SYMBOL: dict[str, str] = {
     "m^3": "m³",
     "1/m": "cycles/m",
 }
+
+
+def to_si_in(value: Any, unit: str, field: str) -> float:
+    """Convert a number (SI) or a string with units to a finite float in the SI ``unit``.
+
+    :func:`to_si` for a unit rather than a kind of quantity (a parameter knows its unit).
+
+    Examples
+    --------
+    >>> to_si_in("45 kN/m", "N/m", "front.spring_rate")
+    45000.0
+    """
+    kind = next((k for k, (si, _) in KINDS.items() if si == unit), None)
+    if kind is not None:
+        return to_si(value, kind, field)
+    if isinstance(value, str):
+        raise ParameterError(field, f"{value!r}: give a number, in {unit or 'its unit'}")
+    return to_si(value, "count", field)
 
 
 @lru_cache(maxsize=1)

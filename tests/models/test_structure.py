@@ -12,6 +12,7 @@ from ridelab import (
     Connection,
     Corner,
     ModelError,
+    ParameterError,
     Point,
     Quantity,
     RigidBody,
@@ -104,7 +105,8 @@ def test_with_parameters_changes_values_and_refuses_unknown_names():
     changed = s.with_parameters({"front.spring_rate": 12345.0})
     assert changed.parameters()["front.spring_rate"] == 12345.0
     assert s.parameters()["front.spring_rate"] != 12345.0
-    with pytest.raises(ModelError, match=r"did you mean 'front\.spring_rate'"):
+    # one parameter system, one error type: a Vehicle's and a Structure's are both ParameterError
+    with pytest.raises(ParameterError, match=r"did you mean 'front\.spring_rate'"):
         s.with_parameters({"front.spring_rat": 1.0})
 
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._errors import ParameterError, did_you_mean
+from .._errors import ParameterError
 from ..models._linear import LinearModel
 from ..models._stack import SECOND_ORDER_FIELDS, LinearStack
 from ..models._structure import Structure
@@ -54,7 +54,8 @@ class VariantFamily:
     base
         The base :class:`~ridelab.Vehicle` or :class:`~ridelab.Structure`.
     names
-        The varied parameters (dotted names, as ``base.parameters()``).
+        The varied parameters, by any name ``base.resolve`` takes (``front.damping``,
+        ``front.damping_per_wheel``).
     base_values
         Their values in ``base`` [SI], ``(P,)``.
     affine
@@ -119,15 +120,11 @@ class VariantFamily:
             For a name that is not a parameter of ``base`` (the closest are suggested).
         """
         names = tuple(names)
-        known = base.parameters()
-        for name in names:
-            if name not in known:
-                hint = did_you_mean(name, list(known), n=3, cutoff=0.5)
-                raise ParameterError(name, f"is not a parameter of this model{hint}")
-        if len(set(names)) != len(names):
+        keys = [base.resolve(name)[0] for name in names]  # an unknown name fails here
+        if len(set(keys)) != len(keys):
             raise ParameterError("parameters", "a parameter is named twice")
-        base_values = np.array([known[name] for name in names], dtype=float)
-        affine = set(names) <= linear_parameters(base)
+        base_values = np.array([base.parameter(name) for name in names], dtype=float)
+        affine = set(keys) <= linear_parameters(base)
         model, origin = _ride_stack(base, {}, seat, outputs)
         slopes = None
         if affine and names:

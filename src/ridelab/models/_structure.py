@@ -27,13 +27,14 @@ connections' deflections over the distance between their upper points.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
-from .._errors import ModelError, did_you_mean
+from .._errors import ModelError, ParameterError, did_you_mean
+from .._units import to_si_in
 from ._linear import (
     Channel,
     Element,
@@ -425,24 +426,55 @@ class Structure:
         """Return the structure with every value 1: its shape, the key for caching derivations."""
         return replace(self._mapped(lambda q: replace(q, value=1.0)), name="")
 
-    def with_parameters(self, values: dict[str, float]) -> Structure:
-        """Return a new structure with some parameters changed (by name, SI).
+    def resolve(self, name: str) -> tuple[str, float]:
+        """Return ``(name, 1.0)`` for a parameter of the model (as :meth:`Vehicle.resolve`).
 
         Raises
         ------
-        ModelError
-            For an unknown parameter name (the closest are suggested) or a value
-            the model cannot take (a mass that is not positive, ...).
+        ParameterError
+            For a name that is not a parameter of the model (the closest are suggested).
         """
         known = self.parameters()
-        for name in values:
-            if name not in known:
-                raise ModelError(
-                    f"unknown parameter {name!r}{did_you_mean(name, list(known), n=3, cutoff=0.5)}"
-                )
-        return self._mapped(
-            lambda q: replace(q, value=float(values[q.name])) if q.name in values else q
-        )
+        if name not in known:
+            hint = did_you_mean(name, list(known), n=3, cutoff=0.5)
+            raise ParameterError(name, f"is not a parameter of this model{hint}")
+        return name, 1.0
+
+    def parameter(self, name: str) -> float:
+        """Return a parameter's value [SI]."""
+        return self.parameters()[self.resolve(name)[0]]
+
+    def parameter_unit(self, name: str) -> str:
+        """Return a parameter's SI unit, e.g. ``"N/m"``."""
+        name = self.resolve(name)[0]
+        return next(q.unit for q in self.quantities() if q.name == name)
+
+    def with_parameters(self, values: Mapping[str, float | str]) -> Structure:
+        """Return a new structure with some parameters changed.
+
+        Parameters
+        ----------
+        values
+            New values by name, each a number in SI units or a string with units
+            (``"45 kN/m"``), as in model files.
+
+        Raises
+        ------
+        ParameterError
+            For an unknown parameter name (the closest are suggested), a value with the
+            wrong unit, or a value the model cannot take (a mass that is not positive, ...).
+        """
+        si = {}
+        for name, value in values.items():
+            self.resolve(name)
+            unit = self.parameter_unit(name)
+            si[name] = to_si_in(value, unit, name) if isinstance(value, str) else value
+        try:
+            return self._mapped(
+                lambda q: replace(q, value=float(si[q.name])) if q.name in si else q
+            )
+        except ModelError as exc:  # a value the part cannot take: the parameter's fault
+            raise ParameterError("", str(exc)) from None
 
     def _mapped(self, change: Callable[[Quantity], Quantity]) -> Structure:
         def f(q: Any) -> Any:

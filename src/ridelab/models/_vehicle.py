@@ -14,13 +14,16 @@ Parameters are addressed by dotted names, e.g. ``"front.spring_rate"``, in
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from typing import Any, Literal
 
 from .._errors import ParameterError, did_you_mean
-from .._units import format_si
+from .._units import format_si, to_si_in
 
 __all__ = [
+    "COIL_FIELDS",
+    "PER_WHEEL_FIELDS",
     "TEMPLATES",
     "Body",
     "Coil",
@@ -52,9 +55,30 @@ FIELD_UNITS: dict[str, tuple[str, str]] = {
 }
 
 
+#: Corner fields that count a wheel or an axle: each has the names ``<field>_per_wheel`` and
+#: ``<field>_per_axle`` beside its own, whose meaning is the template's (module notes).
+PER_WHEEL_FIELDS = ("spring_rate", "damping", "unsprung_mass", "tire_rate", "tire_damping")
+#: A coil's fields: the parameters ``<corner>.coil.<field>`` of a corner with a coil.
+COIL_FIELDS = ("wire_diameter", "mean_diameter", "active_coils", "shear_modulus")
+_SUFFIXES = ("_per_wheel", "_per_axle")
+
+
+def _field_of(name: str) -> str:
+    """Return the field a dotted name is of: ``spring_rate`` for ``front.spring_rate_per_wheel``."""
+    field = name.rsplit(".", 1)[-1]
+    for suffix in _SUFFIXES:
+        if field.removesuffix(suffix) in PER_WHEEL_FIELDS or field == f"anti_roll_rate{suffix}":
+            return field.removesuffix(suffix)
+    return field
+
+
 def unit_of(name: str) -> str:
-    """Return the SI unit of a dotted parameter name, e.g. ``"N/m"`` for ``front.spring_rate``."""
-    return FIELD_UNITS.get(name.split(".", 1)[-1], ("", ""))[0]
+    """Return the SI unit of a dotted parameter name, e.g. ``"N/m"`` for ``front.spring_rate``.
+
+    Explicit per-wheel and per-axle names and a coil's fields (``front.coil.active_coils``)
+    have their field's unit; an unknown name has ``""``.
+    """
+    return FIELD_UNITS.get(_field_of(name), ("", ""))[0]
 
 
 def _check(obj: Any) -> None:
@@ -246,6 +270,9 @@ class TemplateSpec:
         Generalised coordinates, in order.
     summary
         One line for listings.
+    wheels_per_corner
+        Wheels a corner stands for: 2 where a corner is an axle (``bounce-pitch``,
+        ``half-car``), 1 where it is a wheel.
     """
 
     corners: tuple[str, ...]
@@ -254,6 +281,7 @@ class TemplateSpec:
     optional: tuple[str, ...]
     dof: tuple[str, ...]
     summary: str
+    wheels_per_corner: int = 1
 
 
 _WHEEL = ("spring_rate", "damping", "unsprung_mass", "tire_rate")
@@ -275,6 +303,7 @@ TEMPLATES: dict[str, TemplateSpec] = {
         optional=(),
         dof=("body.bounce", "body.pitch"),
         summary="rigid body in bounce and pitch on front and rear spring-dampers (2 DOF)",
+        wheels_per_corner=2,
     ),
     "half-car": TemplateSpec(
         corners=("front", "rear"),
@@ -283,6 +312,7 @@ TEMPLATES: dict[str, TemplateSpec] = {
         optional=("tire_damping",),
         dof=("body.bounce", "body.pitch", "front.hop", "rear.hop"),
         summary="bounce, pitch, front and rear wheel hop (4 DOF)",
+        wheels_per_corner=2,
     ),
     "full-car": TemplateSpec(
         corners=("front", "rear"),
@@ -402,6 +432,11 @@ class Vehicle:
     def parameters(self) -> dict[str, float]:
         """Every numeric parameter by dotted name, in SI.
 
+        A corner's values count as the template counts a corner (per axle in
+        ``bounce-pitch`` and ``half-car``, per wheel otherwise); :meth:`resolve` also takes
+        the explicit ``<corner>.<field>_per_wheel`` and ``_per_axle`` names. A corner with
+        a coil also has ``<corner>.coil.<field>`` for each of :data:`COIL_FIELDS`.
+
         Returns
         -------
         dict
@@ -417,42 +452,118 @@ class Vehicle:
                 value = getattr(corner, name)
                 if value is not None:
                     values[f"{corner_name}.{name}"] = value
+            if corner.coil is not None:
+                for name in COIL_FIELDS:
+                    values[f"{corner_name}.coil.{name}"] = getattr(corner.coil, name)
         return values
 
-    def with_parameters(self, values: dict[str, float]) -> Vehicle:
-        """Return a new vehicle with some parameters changed (by dotted name).
+    def resolve(self, name: str) -> tuple[str, float]:
+        """Return the parameter a name means and the factor from the name's value to it.
 
-        A changed ``spring_rate`` drops the corner's coil geometry.
-
-        Returns
-        -------
-        Vehicle
-            A new vehicle; this one is unchanged.
+        ``front.spring_rate_per_wheel`` of a half car is ``front.spring_rate`` (per axle)
+        with factor 2; ``front.spring_rate_per_axle`` of a full car is ``front.spring_rate``
+        (per wheel) with factor 0.5; a name of :meth:`parameters` is itself, factor 1.
 
         Raises
         ------
         ParameterError
-            For an unknown name (the closest valid names are suggested) or an
-            invalid value.
+            For a name that is not a parameter of this vehicle (the closest are suggested).
         """
         known = self.parameters()
+        if name in known:
+            return name, 1.0
+        group, _, field = name.rpartition(".")
+        wheels = self.spec.wheels_per_corner
+        for suffix, factor in (("_per_wheel", float(wheels)), ("_per_axle", wheels / 2.0)):
+            base = f"{group}.{field.removesuffix(suffix)}"
+            if field.endswith(suffix) and base in known:
+                if _field_of(name) == "anti_roll_rate":  # an anti-roll bar is an axle's
+                    if suffix == "_per_wheel":
+                        break
+                    return base, 1.0
+                if suffix == "_per_axle" and self.template == "quarter-car":
+                    raise ParameterError(name, "a quarter car's corner is one wheel, not an axle")
+                return base, factor
+        names = list(known) + [
+            f"{key}{suffix}"
+            for key in known
+            if _field_of(key) in PER_WHEEL_FIELDS
+            for suffix in _SUFFIXES
+        ]
+        hint = did_you_mean(name, names, n=3, cutoff=0.5)
+        raise ParameterError(name, f"is not a parameter of this {self.template}{hint}")
+
+    def parameter(self, name: str) -> float:
+        """Return a parameter's value [SI] in the meaning of its name (see :meth:`resolve`)."""
+        key, factor = self.resolve(name)
+        return self.parameters()[key] / factor
+
+    def parameter_unit(self, name: str) -> str:
+        """Return a parameter's SI unit, e.g. ``"N/m"`` (see :meth:`resolve`)."""
+        return unit_of(self.resolve(name)[0])
+
+    def with_parameters(self, values: Mapping[str, float | str]) -> Vehicle:
+        """Return a new vehicle with some parameters changed.
+
+        Parameters
+        ----------
+        values
+            New values by dotted name (any name :meth:`resolve` takes), each a number in
+            SI units or a string with units (``"45 kN/m"``), as in vehicle files.
+
+        Returns
+        -------
+        Vehicle
+            A new vehicle; this one is unchanged. A corner with a coil keeps it when a
+            coil field changes (its rate follows); a changed ``spring_rate`` replaces the
+            coil with that plain rate (``ridelab check`` says so beside the rate).
+
+        Raises
+        ------
+        ParameterError
+            For an unknown name (the closest valid names are suggested), a value with
+            the wrong unit, an invalid value, or a corner's ``spring_rate`` changed with
+            its coil's fields at once.
+        """
         changes: dict[str, dict[str, float]] = {}
-        for key, value in values.items():
-            if key not in known:
-                hint = did_you_mean(key, list(known), n=3, cutoff=0.5)
-                raise ParameterError(key, f"is not a parameter of this {self.template}{hint}")
-            group, name = key.split(".", 1)
-            changes.setdefault(group, {})[name] = value
+        named: dict[str, str] = {}
+        for name, value in values.items():
+            key, factor = self.resolve(name)
+            if key in named:
+                raise ParameterError(name, f"names the same parameter as {named[key]}")
+            named[key] = name
+            si = to_si_in(value, unit_of(key), name) if isinstance(value, str) else value
+            group, field = key.split(".", 1)
+            changes.setdefault(group, {})[field] = si * factor if factor != 1.0 else si
         updated: dict[str, Any] = {}
         for group, group_changes in changes.items():
             try:
                 if group == "body":
                     updated["body"] = replace(self.body, **group_changes)
                 else:
-                    corner = getattr(self, group)
-                    if "spring_rate" in group_changes:
-                        group_changes = {**group_changes, "coil": None}
-                    updated[group] = replace(corner, **group_changes)
+                    updated[group] = _changed_corner(getattr(self, group), group, group_changes)
             except ParameterError as exc:
                 raise exc.within(group) from None
         return replace(self, **updated)
+
+
+def _changed_corner(corner: Corner, group: str, changes: dict[str, float]) -> Corner:
+    """Return ``corner`` with ``changes`` (field -> SI value; ``coil.<field>`` for the coil)."""
+    coil = {k.removeprefix("coil."): v for k, v in changes.items() if k.startswith("coil.")}
+    plain = {k: v for k, v in changes.items() if not k.startswith("coil.")}
+    if coil and "spring_rate" in plain:
+        raise ParameterError(
+            "spring_rate",
+            f"given with the coil's {', '.join(f'{group}.coil.{k}' for k in coil)}: the rate "
+            "follows from the coil; give one or the other",
+        )
+    if coil:
+        assert corner.coil is not None  # resolve() offers coil fields only with a coil
+        try:
+            new_coil = replace(corner.coil, **coil)
+        except ParameterError as exc:
+            raise exc.within("coil") from None
+        return replace(corner, **plain, spring_rate=new_coil.rate, coil=new_coil)
+    if "spring_rate" in plain:
+        plain["coil"] = None  # a plain rate replaces the coil it came from
+    return replace(corner, **plain)
