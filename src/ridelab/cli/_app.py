@@ -37,7 +37,7 @@ from ..models._files import (
     lowered,
 )
 from ..models._structure import Structure, lower
-from ..models._vehicle import FIELD_UNITS, TEMPLATES
+from ..models._vehicle import PER_WHEEL_FIELDS, TEMPLATES, unit_of
 from ..roads._random import IsoRoad
 from ..roads._spec import parse_road
 from ..roads._wheel_inputs import TrackPair
@@ -123,15 +123,20 @@ def check_command(
     corners = vehicle.corners()
     for key, value in vehicle.parameters().items():
         group, name = key.split(".", 1)
-        unit = SI_SYMBOL[FIELD_UNITS[name][0]]
+        unit = SI_SYMBOL[unit_of(key)]
         note = ""
         corner = corners.get(group)
+        if name in PER_WHEEL_FIELDS and vehicle.template != "quarter-car":
+            wheels = vehicle.spec.wheels_per_corner
+            other, per = ("wheel", value / wheels) if wheels == 2 else ("axle", 2 * value)
+            note = f"per {'axle' if wheels == 2 else 'wheel'} ({key}_per_{other} = {_g(per)})"
         if name == "spring_rate" and corner is not None and corner.coil is not None:
             c = corner.coil
             note = (
                 f"coil: G d^4 / (8 D^3 n), d = {_g(c.wire_diameter)} m, "
                 f"D = {_g(c.mean_diameter)} m, n = {_g(c.active_coils)}, "
-                f"G = {_g(c.shear_modulus)} Pa"
+                f"G = {_g(c.shear_modulus)} Pa; a value given for {key} replaces the coil; "
+                + note
             )
         table.add_row(key, repr(value), unit, note)
     console.print(table)
