@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
@@ -57,6 +58,25 @@ class LagrangeEquations:
     Kr: sp.ImmutableMatrix
     Cr: sp.ImmutableMatrix
     static: sp.ImmutableMatrix
+
+    def to_dataframe(self) -> Any:
+        """Return every matrix entry as a :class:`pandas.DataFrame`, a row per entry.
+
+        Columns ``matrix`` (``M, C, K, Kr, Cr, static``), ``row`` and ``column`` (the
+        coordinates' and inputs' names) and ``expression`` (SymPy's text).
+        """
+        import pandas as pd  # heavy: only when a table is asked for
+
+        rows = [str(q.func) for q in self.coordinates]
+        columns = {"Kr": [str(r.func) for r in self.inputs], "static": [""]}
+        entries = []
+        for name in ("M", "C", "K", "Kr", "Cr", "static"):
+            matrix = getattr(self, name)
+            names = columns.get(name, columns["Kr"] if name == "Cr" else rows)
+            for i, row in enumerate(rows):
+                for j, column in enumerate(names):
+                    entries.append((name, row, column, str(matrix[i, j])))
+        return pd.DataFrame(entries, columns=["matrix", "row", "column", "expression"])
 
 
 def lagrange_equations(
