@@ -56,10 +56,10 @@ Recover a bounce-pitch vehicle's mass and pitch inertia from its own eigenvalues
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -69,9 +69,12 @@ from scipy.optimize import least_squares, linear_sum_assignment
 
 from .._errors import ModelError, ParameterError, did_you_mean
 from .._units import SI_SYMBOL, format_si
-from ..analysis._frequency import frequency_response
+from ..analysis._frequency import stack_response
+from ..analysis._ride_batch import VariantFamily
 from ..models._files import load_vehicle
 from ..models._linear import LinearModel
+from ..models._realisation import state_matrix
+from ..models._stack import LinearStack
 from ..models._templates import build_model
 from ..models._vehicle import Vehicle, unit_of
 from ._measured import Datum, Eigenvalue, FrfPoint, Mode
@@ -397,80 +400,19 @@ def _data(data: Any) -> list[Datum]:
 # ---------------------------------------------------------------------------- model
 
 
-@lru_cache(maxsize=16)
-def _linearisation(
-    vehicle: Vehicle, names: tuple[str, ...], reference: tuple[float, ...]
-) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
-    """Return ``M, C, K`` at ``reference`` and their slopes, or None where they are not affine.
+@functools.lru_cache(maxsize=16)
+def _family(vehicle: Vehicle, names: tuple[str, ...], outputs: tuple[str, ...]) -> VariantFamily:
+    """Return the variants of ``vehicle`` in the unknowns ``names``, stacked on ``outputs``.
 
-    Cached: repeated fits of one vehicle (Monte Carlo, bootstrap) build it only once.
+    When ``M``, ``C``, ``K``, the input matrices and the channels' rows are affine in the
+    unknowns (masses, inertias, rates and dampings are; lever arms are not), the family
+    assembles a variant from a few models built up front, which makes an evaluation an
+    eigenvalue solve instead of a vehicle build; otherwise it builds each variant.
+    :func:`identify` passes the vehicle at the start of the fit, so that the start is a
+    built model. Cached: repeated fits of one vehicle from one start (Monte Carlo,
+    bootstrap) build the family only once.
     """
-    p0 = np.array(reference)
-
-    def build(p: NDArray[np.float64]) -> NDArray[np.float64]:
-        model = build_model(vehicle.with_parameters(dict(zip(names, map(float, p), strict=True))))
-        return np.stack([model.M, model.C, model.K])
-
-    base = build(p0)
-    slopes = []
-    for i in range(len(p0)):
-        p = p0.copy()
-        p[i] *= 2.0
-        slopes.append((build(p) - base) / p0[i])
-    slope = np.stack(slopes)  # (n_unknowns, 3, n_dof, n_dof)
-    # a mixed point: interactions (a lever arm times a rate) and curvature show up there
-    p = p0 * (1.0 + 0.7 * (np.arange(len(p0)) + 1) / len(p0))
-    built = build(p)
-    predicted = base + np.tensordot(p - p0, slope, axes=1)
-    if not np.allclose(predicted, built, rtol=1e-9, atol=1e-12 * float(np.max(np.abs(built)))):
-        return None
-    for array in (base, slope):
-        array.setflags(write=False)
-    return base, slope
-
-
-class _Physics:
-    """The model's matrices (and, for FRF data, the model) as functions of the unknowns.
-
-    When ``M``, ``C`` and ``K`` are affine in the unknowns (masses, inertias, rates and
-    dampings are; lever arms are not), they are built a few times up front and then
-    interpolated exactly, which makes an evaluation an eigenvalue solve instead of
-    a vehicle build; otherwise, and always for FRF data (whose channels depend on
-    the parameters too), the vehicle is rebuilt at every evaluation.
-    """
-
-    def __init__(
-        self,
-        vehicle: Vehicle,
-        names: tuple[str, ...],
-        reference: NDArray[np.float64],
-        rebuild: bool,
-    ) -> None:
-        self.vehicle = vehicle
-        self.names = names
-        self.reference = reference
-        self.linear = (
-            None if rebuild else _linearisation(vehicle, names, tuple(map(float, reference)))
-        )
-
-    def second_order(self, p: NDArray[np.float64]) -> tuple[Any, Any, Any, LinearModel | None]:
-        """Return ``M, C, K`` at ``p`` and the model when it was built."""
-        if self.linear is not None:
-            base, slope = self.linear
-            M, C, K = base + np.tensordot(p - self.reference, slope, axes=1)
-            return M, C, K, None
-        values = dict(zip(self.names, map(float, p), strict=True))
-        model = build_model(self.vehicle.with_parameters(values))
-        return model.M, model.C, model.K, model
-
-
-def _eigenvalues(M: Any, C: Any, K: Any) -> NDArray[np.complex128]:
-    """All ``2 n`` eigenvalues of ``A = [[0, I], [-M^-1 K, -M^-1 C]]`` (as modal_analysis)."""
-    n = M.shape[0]
-    A = np.zeros((2 * n, 2 * n))
-    A[:n, n:] = np.eye(n)
-    A[n:] = -np.linalg.solve(M, np.hstack([K, C]))
-    return np.linalg.eigvals(A)
+    return VariantFamily.build(vehicle, names, outputs=outputs)
 
 
 # ---------------------------------------------------------------------------- residuals
@@ -497,8 +439,16 @@ class _Problem:
         self.undamped: list[tuple[int, Mode]] = []
         self.frf: list[tuple[int, FrfPoint]] = []
         self.n_info = 0
+        self._lay_out(vehicle, data)
+        self._check_counts(vehicle)
+        self._check_duplicates()
+        self._weigh()
+        self.omegas = np.unique([2 * np.pi * d.frequency_hz for _, d in self.frf])
+        self.outputs = tuple(dict.fromkeys(d.output for _, d in self.frf))
+
+    def _lay_out(self, vehicle: Vehicle, data: list[Datum]) -> None:
+        """Append the entries of every datum, in order, and file each datum by its kind."""
         counts = {"eigenvalue": 0, "mode": 0, "frf": 0}
-        n_dof = len(vehicle.spec.dof)
         model = build_model(vehicle) if any(isinstance(d, FrfPoint) for d in data) else None
         for datum in data:
             kind = {Eigenvalue: "eigenvalue", Mode: "mode", FrfPoint: "frf"}[type(datum)]
@@ -506,57 +456,70 @@ class _Problem:
             where = f"{kind}[{counts[kind]}]"
             start = len(self.entries)
             if isinstance(datum, Eigenvalue):
-                lam = datum.value
-                for part, value in (("real", lam.real), ("imag", lam.imag)):
-                    self.entries.append(
-                        _Entry(where, datum.label, part, "rad/s", value, abs(lam), datum.std)
-                    )
+                self._add_eigenvalue(datum, where)
                 self.eigen.append((start, datum))
-                self.n_info += 2 if datum.is_complex else 1
             elif isinstance(datum, Mode):
-                f = datum.frequency_hz
-                self.entries.append(
-                    _Entry(where, datum.label, "frequency", "Hz", f, f, datum.frequency_std_hz)
-                )
-                if datum.damping_ratio is not None:
-                    self.entries.append(
-                        _Entry(
-                            where,
-                            datum.label,
-                            "damping_ratio",
-                            "",
-                            datum.damping_ratio,
-                            1.0,
-                            datum.damping_ratio_std,
-                        )
-                    )
+                self._add_mode(datum, where)
                 (self.undamped if datum.undamped else self.damped).append((start, datum))
-                self.n_info += 1 if datum.damping_ratio is None else 2
             else:
+                assert model is not None  # built above for FRF data
                 self._check_frf(model, vehicle, datum, where)
                 si = model.channel(datum.output).unit
-                unit = f"{SI_SYMBOL.get(si, si)}/m"
-                if datum.value is not None:
-                    H = datum.value
-                    for part, value in (("real", H.real), ("imag", H.imag)):
-                        self.entries.append(
-                            _Entry(where, datum.label, part, unit, value, abs(H), datum.std)
-                        )
-                    self.n_info += 2
-                else:
-                    self.entries.append(
-                        _Entry(
-                            where,
-                            datum.label,
-                            "magnitude",
-                            unit,
-                            datum.magnitude,
-                            datum.magnitude,
-                            datum.std,
-                        )
-                    )
-                    self.n_info += 1
+                self._add_frf(datum, where, f"{SI_SYMBOL.get(si, si)}/m")
                 self.frf.append((start, datum))
+
+    def _add_eigenvalue(self, datum: Eigenvalue, where: str) -> None:
+        lam = datum.value
+        for part, value in (("real", lam.real), ("imag", lam.imag)):
+            self.entries.append(
+                _Entry(where, datum.label, part, "rad/s", value, abs(lam), datum.std)
+            )
+        self.n_info += 2 if datum.is_complex else 1
+
+    def _add_mode(self, datum: Mode, where: str) -> None:
+        f = datum.frequency_hz
+        self.entries.append(
+            _Entry(where, datum.label, "frequency", "Hz", f, f, datum.frequency_std_hz)
+        )
+        if datum.damping_ratio is not None:
+            self.entries.append(
+                _Entry(
+                    where,
+                    datum.label,
+                    "damping_ratio",
+                    "",
+                    datum.damping_ratio,
+                    1.0,
+                    datum.damping_ratio_std,
+                )
+            )
+        self.n_info += 1 if datum.damping_ratio is None else 2
+
+    def _add_frf(self, datum: FrfPoint, where: str, unit: str) -> None:
+        if datum.value is not None:
+            H = datum.value
+            for part, value in (("real", H.real), ("imag", H.imag)):
+                self.entries.append(
+                    _Entry(where, datum.label, part, unit, value, abs(H), datum.std)
+                )
+            self.n_info += 2
+        else:
+            self.entries.append(
+                _Entry(
+                    where,
+                    datum.label,
+                    "magnitude",
+                    unit,
+                    datum.magnitude,
+                    datum.magnitude,
+                    datum.std,
+                )
+            )
+            self.n_info += 1
+
+    def _check_counts(self, vehicle: Vehicle) -> None:
+        """Refuse more eigenvalues or modes than the model has."""
+        n_dof = len(vehicle.spec.dof)
         if len(self.eigen) > 2 * n_dof:
             raise ParameterError(
                 "data",
@@ -568,7 +531,9 @@ class _Problem:
                 raise ParameterError(
                     "data", f"{len(group)} {what} given, but a {vehicle.template} has {n_dof}"
                 )
-        self._check_duplicates()
+
+    def _weigh(self) -> None:
+        """Set the measured values, scales and weights (standard deviations for all or none)."""
         stds = [e.std is not None for e in self._informative()]
         if any(stds) and not all(stds):
             raise ParameterError(
@@ -585,9 +550,6 @@ class _Problem:
         )
         if not self.absolute:
             self.weight[:] = 1.0
-        self.needs_model = bool(self.frf)
-        self.omegas = np.unique([2 * np.pi * d.frequency_hz for _, d in self.frf])
-        self.outputs = tuple(dict.fromkeys(d.output for _, d in self.frf))
 
     def _informative(self) -> list[_Entry]:
         """Return the entries that count as residuals (not a real eigenvalue's imaginary part)."""
@@ -620,47 +582,41 @@ class _Problem:
                 f"{', '.join(model.inputs)}",
             )
 
-    def model_values(self, physics: _Physics, p: NDArray[np.float64]) -> NDArray[np.float64]:
+    def model_values(self, family: VariantFamily, p: NDArray[np.float64]) -> NDArray[np.float64]:
         """Return the model's value for every entry, matched to the data, at parameters ``p``."""
         values = np.zeros(len(self.entries))
-        M, C, K, model = physics.second_order(p)
+        stack = family.stack(p[None])
         if self.eigen or self.damped:
-            lam = _eigenvalues(M, C, K)
-            upper = lam[lam.imag >= 0]  # one of each conjugate pair, and the real ones
+            lam = np.linalg.eigvals(state_matrix(stack.M, stack.C, stack.K))[0]
         if self.eigen:
-            # all 2n, so that an overdamped model (more real eigenvalues) can be matched too;
-            # a datum (upper half-plane) never prefers a lower conjugate to a free upper one
-            pool = lam
-            starts = np.array([s for s, _ in self.eigen])
-            data = np.array([d.value for _, d in self.eigen])
-            w = self.weight[starts][:, None] / self.scale[starts][:, None]
-            cost = (w * (pool.real[None, :] - data.real[:, None])) ** 2 + (
-                w * (pool.imag[None, :] - data.imag[:, None])
-            ) ** 2
-            rows, cols = linear_sum_assignment(cost)
-            values[starts[rows]] = pool.real[cols]
-            values[starts[rows] + 1] = pool.imag[cols]
+            self._match_eigenvalues(values, lam)
         if self.damped:
+            upper = lam[lam.imag >= 0]  # one of each conjugate pair, and the real ones
             size = np.abs(upper)
             zeta = np.where(size > 0, -upper.real / np.where(size > 0, size, 1.0), 1.0)
             self._match_modes(values, self.damped, size / (2 * np.pi), zeta)
         if self.undamped:
-            w2 = scipy.linalg.eigh(K, M, eigvals_only=True)
+            w2 = scipy.linalg.eigh(stack.K[0], stack.M[0], eigvals_only=True)
             self._match_modes(
                 values, self.undamped, np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi), None
             )
         if self.frf:
-            assert model is not None  # FRF data always rebuild the model
-
-            H = frequency_response(model, self.omegas, self.outputs).H
-            for start, datum in self.frf:
-                k = int(np.searchsorted(self.omegas, 2 * np.pi * datum.frequency_hz))
-                h = H[k, self.outputs.index(datum.output), model.inputs.index(datum.input)]
-                if datum.value is not None:
-                    values[start], values[start + 1] = h.real, h.imag
-                else:
-                    values[start] = abs(h)
+            self._frf_values(values, stack)
         return values
+
+    def _match_eigenvalues(self, values: NDArray[np.float64], lam: NDArray[np.complex128]) -> None:
+        """Assign the data to the model's eigenvalues ``lam`` ``(2n,)``, at the least cost."""
+        # all 2n, so that an overdamped model (more real eigenvalues) can be matched too;
+        # a datum (upper half-plane) never prefers a lower conjugate to a free upper one
+        starts = np.array([s for s, _ in self.eigen])
+        data = np.array([d.value for _, d in self.eigen])
+        w = self.weight[starts][:, None] / self.scale[starts][:, None]
+        cost = (w * (lam.real[None, :] - data.real[:, None])) ** 2 + (
+            w * (lam.imag[None, :] - data.imag[:, None])
+        ) ** 2
+        rows, cols = linear_sum_assignment(cost)
+        values[starts[rows]] = lam.real[cols]
+        values[starts[rows] + 1] = lam.imag[cols]
 
     def _match_modes(
         self,
@@ -682,8 +638,23 @@ class _Problem:
             if datum.damping_ratio is not None:
                 values[start + 1] = zeta[col]
 
+    def _frf_values(self, values: NDArray[np.float64], stack: LinearStack) -> None:
+        """Set the FRF entries from the responses of ``stack`` (a batch of one, on ``outputs``)."""
+        H = stack_response(stack, self.omegas)[0]  # (frequency, output, input)
+        for start, datum in self.frf:
+            k = int(np.searchsorted(self.omegas, 2 * np.pi * datum.frequency_hz))
+            h = H[k, stack.outputs.index(datum.output), stack.inputs.index(datum.input)]
+            if datum.value is not None:
+                values[start], values[start + 1] = h.real, h.imag
+            else:
+                values[start] = abs(h)
+
     def relative(self, values: NDArray[np.float64]) -> NDArray[np.float64]:
         return (values - self.measured) / self.scale
+
+    def weighted(self, family: VariantFamily, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Return the weighted residuals at ``x = ln p`` (what the optimiser minimises)."""
+        return self.relative(self.model_values(family, np.exp(x))) * self.weight
 
 
 # ---------------------------------------------------------------------------- the fit
@@ -743,16 +714,34 @@ def identify(
     >>> round(fit.estimates["body.mass"]), fit.n_residuals, fit.dof
     (2185, 2, 1)
     """
+    _check_tolerance(tolerance)
+    items = _unknowns(vehicle, unknowns)
+    problem = _Problem(vehicle, _data(data))
+    names = tuple(u.name for u in items)
+    _check_enough(problem, names)
+    start = vehicle.with_parameters({u.name: float(u.initial) for u in items})
+    family = _family(start, names, problem.outputs)
+    lower, upper, x0 = _logarithms(items)
+    solution = _solve(functools.partial(problem.weighted, family), x0, lower, upper)
+    return _result(vehicle, items, problem, family, solution, tolerance, scale_covariance)
+
+
+def _logarithms(items: list[Unknown]) -> tuple[NDArray[np.float64], ...]:
+    """Return the logarithms of the unknowns' lower bounds, upper bounds and initial values."""
+    return tuple(np.log([getattr(u, f) for u in items]) for f in ("lower", "upper", "initial"))
+
+
+def _check_tolerance(tolerance: Any) -> None:
     if (
         isinstance(tolerance, bool)
         or not isinstance(tolerance, int | float)
         or not (math.isfinite(tolerance) and tolerance > 0)
     ):
         raise ParameterError("tolerance", f"{tolerance!r} must be a positive number")
-    items = _unknowns(vehicle, unknowns)
-    measured = _data(data)
-    problem = _Problem(vehicle, measured)
-    names = tuple(u.name for u in items)
+
+
+def _check_enough(problem: _Problem, names: tuple[str, ...]) -> None:
+    """Refuse more unknowns than real residuals."""
     n = len(names)
     if problem.n_info < n:
         raise ParameterError(
@@ -761,16 +750,17 @@ def identify(
             f"residual{'s' if problem.n_info != 1 else ''} (a complex eigenvalue counts 2, a mode "
             "1, or 2 with its damping ratio); expected at most as many unknowns",
         )
-    lower = np.log([u.lower for u in items])
-    upper = np.log([u.upper for u in items])
-    x0 = np.log([u.initial for u in items])
-    physics = _Physics(vehicle, names, np.exp(x0), rebuild=problem.needs_model)
 
-    def weighted(x: NDArray[np.float64]) -> NDArray[np.float64]:
-        return problem.relative(problem.model_values(physics, np.exp(x))) * problem.weight
 
+def _solve(
+    weighted: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+    x0: NDArray[np.float64],
+    lower: NDArray[np.float64],
+    upper: NDArray[np.float64],
+) -> Any:
+    """Run the bounded least squares in ``x = ln p``; return SciPy's result."""
     try:
-        solution = least_squares(
+        return least_squares(
             weighted,
             x0,
             bounds=(lower, upper),
@@ -779,34 +769,37 @@ def identify(
             ftol=1e-12,
             xtol=1e-12,
             gtol=1e-12,
-            max_nfev=200 * (n + 1),
+            max_nfev=200 * (len(x0) + 1),
         )
     except (np.linalg.LinAlgError, ModelError) as exc:
         raise ParameterError(
             "unknowns", f"the model cannot be evaluated in the bounds ({exc})"
         ) from None
+
+
+def _result(
+    vehicle: Vehicle,
+    items: list[Unknown],
+    problem: _Problem,
+    family: VariantFamily,
+    solution: Any,
+    tolerance: float,
+    scale_covariance: bool | None,
+) -> Identification:
+    """Evaluate the fit at the optimiser's solution and assemble the result."""
+    names = tuple(u.name for u in items)
+    lower, upper, _ = _logarithms(items)
     x = np.clip(solution.x, lower, upper)
     p = np.exp(x)
-    values = problem.model_values(physics, p)
+    values = problem.model_values(family, p)
     rel = problem.relative(values)
     w = rel * problem.weight
     ssr = float(np.sum(w**2))
-    dof = problem.n_info - n
-    jac = _jacobian(weighted, x, lower, upper)
-    singular = np.linalg.svd(jac, compute_uv=False)
-    identifiable = bool(singular[-1] > RANK_TOLERANCE * singular[0]) if singular[0] > 0 else False
+    dof = problem.n_info - len(names)
+    jac = _jacobian(functools.partial(problem.weighted, family), x, lower, upper)
     scale = (not problem.absolute) if scale_covariance is None else bool(scale_covariance)
-    if identifiable:
-        cov_x = np.linalg.inv(jac.T @ jac)
-        factor = (ssr / dof if dof > 0 else math.nan) if scale else 1.0
-        spread = np.sqrt(np.diag(cov_x))
-        correlation = cov_x / np.outer(spread, spread)
-        covariance = factor * cov_x * np.outer(p, p)
-    else:
-        correlation = np.full((n, n), math.nan)
-        covariance = np.full((n, n), math.inf)
-    np.fill_diagonal(correlation, 1.0)
-    errors = np.sqrt(np.diag(covariance))
+    factor = (ssr / dof if dof > 0 else math.nan) if scale else 1.0
+    covariance, correlation, identifiable = _uncertainty(jac, p, factor)
     on_bound = tuple(
         name
         for name, xi, lo, hi in zip(names, x, lower, upper, strict=True)
@@ -815,14 +808,11 @@ def identify(
     rms = math.sqrt(float(np.sum(rel**2)) / problem.n_info)
     converged = solution.status > 0
     success = converged and rms <= tolerance
-    message = _message(converged, success, rms, tolerance, identifiable, on_bound, solution)
-    for matrix in (covariance, correlation):
-        matrix.setflags(write=False)
     estimates = dict(zip(names, map(float, p), strict=True))
     return Identification(
         names=names,
         estimates=estimates,
-        standard_errors=dict(zip(names, map(float, errors), strict=True)),
+        standard_errors=dict(zip(names, map(float, np.sqrt(np.diag(covariance))), strict=True)),
         covariance=covariance,
         correlation=correlation,
         bounds={u.name: (float(u.lower), float(u.upper)) for u in items},
@@ -850,10 +840,35 @@ def identify(
         tolerance=float(tolerance),
         converged=converged,
         success=success,
-        message=message,
+        message=_message(converged, success, rms, tolerance, identifiable, on_bound, solution),
         n_evaluations=int(solution.nfev),
         vehicle=vehicle.with_parameters(estimates),
     )
+
+
+def _uncertainty(
+    jac: NDArray[np.float64], p: NDArray[np.float64], factor: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], bool]:
+    """Return the covariance and correlation of ``p``, read-only, and whether ``jac`` has full rank.
+
+    ``jac`` is the Jacobian of the weighted residuals in ``x = ln p``; ``factor`` scales
+    ``(J^T J)^-1`` (the residual variance, or 1 with standard deviations).
+    """
+    n = len(p)
+    singular = np.linalg.svd(jac, compute_uv=False)
+    identifiable = bool(singular[-1] > RANK_TOLERANCE * singular[0]) if singular[0] > 0 else False
+    if identifiable:
+        cov_x = np.linalg.inv(jac.T @ jac)
+        spread = np.sqrt(np.diag(cov_x))
+        correlation = cov_x / np.outer(spread, spread)
+        covariance = factor * cov_x * np.outer(p, p)
+    else:
+        correlation = np.full((n, n), math.nan)
+        covariance = np.full((n, n), math.inf)
+    np.fill_diagonal(correlation, 1.0)
+    for matrix in (covariance, correlation):
+        matrix.setflags(write=False)
+    return covariance, correlation, identifiable
 
 
 def _jacobian(
