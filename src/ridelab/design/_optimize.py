@@ -90,6 +90,7 @@ class _Problem:
 
     def __init__(self, spec: SweepSpec, objective: str, names: list[str]) -> None:
         self.spec = spec
+        self.objective_name = objective
         self.ranges = spec.parameters
         self.evaluations = 0
         self.objectives = fnmatch.filter(names, objective)
@@ -142,6 +143,40 @@ class _Problem:
         self._cache[key] = result
         return result
 
+    @property
+    def n_constraints(self) -> int:
+        """Number of constraints ``>= 0``: the bounds, and the epigraph's."""
+        return len(self.bounds) + (len(self.objectives) if self.epigraph else 0)
+
+    def fun(self, x: FloatArray) -> float:
+        """Return the minimised value: the objective column, or the epigraph's ``t``."""
+        P = len(self.ranges)
+        return float(x[P]) if self.epigraph else float(self.evaluate(x)[0][0])
+
+    def jac(self, x: FloatArray) -> FloatArray:
+        """Return the gradient of :meth:`fun`."""
+        P = len(self.ranges)
+        if self.epigraph:
+            return np.eye(P + 1)[P]
+        return self.evaluate(x)[2][0]
+
+    def cons(self, x: FloatArray) -> FloatArray:
+        """Return the constraints, each ``>= 0`` when met."""
+        f, g, _ = self.evaluate(x)
+        return np.concatenate([g, x[len(self.ranges)] - f]) if self.epigraph else g
+
+    def cons_jac(self, x: FloatArray) -> FloatArray:
+        """Return the Jacobian of :meth:`cons`."""
+        P, k = len(self.ranges), len(self.objectives)
+        gradient = self.evaluate(x)[2]
+        if not self.epigraph:
+            return gradient[k:]
+        rows = np.zeros((gradient.shape[0], P + 1))
+        rows[: -k or None, :P] = gradient[k:]
+        rows[-k:, :P] = -gradient[:k]
+        rows[-k:, P] = 1.0
+        return rows
+
 
 def optimize(spec: SweepSpec, *, method: str | None = None) -> OptimizationResult:
     """Minimise the spec's ``[optimize] objective`` over its parameters, within its constraints.
@@ -163,8 +198,6 @@ def optimize(spec: SweepSpec, *, method: str | None = None) -> OptimizationResul
     ParameterError
         If the spec has no ``[optimize]`` table or names an unknown method.
     """
-    import scipy.optimize  # heavy: only when optimising
-
     if spec.optimize is None:
         raise ParameterError(
             "optimize", 'the spec has no [optimize] table; give objective = "<column>"'
@@ -172,49 +205,46 @@ def optimize(spec: SweepSpec, *, method: str | None = None) -> OptimizationResul
     method = method or spec.optimize.method
     if method not in ("SLSQP", "trust-constr", "COBYLA"):
         raise ParameterError("method", f"{method!r}: expected SLSQP, trust-constr or COBYLA")
-    P = len(spec.parameters)
-    start = np.full(P, 0.5)
+    start = _start(spec)
+    # the result columns follow from the spec alone: no evaluation needed to name them
+    problem = _Problem(spec, spec.optimize.objective, metric_columns(spec))
+    bounds: list[tuple[float | None, float | None]] = [(0.0, 1.0)] * len(spec.parameters)
+    if problem.epigraph:
+        start = np.append(start, np.max(problem.evaluate(start)[0]))
+        bounds.append((None, None))
+    result = _minimize(problem, method, start, bounds, spec.optimize.max_iterations)
+    return _outcome(spec, problem, result, method)
+
+
+def _start(spec: SweepSpec) -> FloatArray:
+    """Return the start on the unit scale: ``optimize.start``, or the middle of each range."""
+    assert spec.optimize is not None  # optimize checked it
+    start = np.full(len(spec.parameters), 0.5)
     if spec.optimize.start:
         for j, r in enumerate(spec.parameters):
             if r.name in spec.optimize.start:
                 start[j] = float(r.to_unit(spec.optimize.start[r.name]))
         if np.any((start < 0) | (start > 1)):
             raise ParameterError("optimize.start", "lies outside the parameters' ranges")
-    # the result columns follow from the spec alone: no evaluation needed to name them
-    problem = _Problem(spec, spec.optimize.objective, metric_columns(spec))
-    k = len(problem.objectives)
-    bounds = [(0.0, 1.0)] * P
-    if problem.epigraph:
-        start = np.append(start, np.max(problem.evaluate(start)[0]))
-        bounds.append((None, None))
+    return start
 
-    def fun(x: FloatArray) -> float:
-        return float(x[P]) if problem.epigraph else float(problem.evaluate(x)[0][0])
 
-    def jac(x: FloatArray) -> FloatArray:
-        if problem.epigraph:
-            return np.eye(P + 1)[P]
-        return problem.evaluate(x)[2][0]
+def _minimize(
+    problem: _Problem,
+    method: str,
+    start: FloatArray,
+    bounds: list[tuple[float | None, float | None]],
+    maxiter: int,
+) -> Any:
+    """Run ``scipy.optimize.minimize`` with ``method``; return SciPy's result."""
+    import scipy.optimize  # heavy: only when optimising
 
-    def cons(x: FloatArray) -> FloatArray:
-        f, g, _ = problem.evaluate(x)
-        return np.concatenate([g, x[P] - f]) if problem.epigraph else g
-
-    def cons_jac(x: FloatArray) -> FloatArray:
-        gradient = problem.evaluate(x)[2]
-        if not problem.epigraph:
-            return gradient[k:]
-        rows = np.zeros((gradient.shape[0], P + 1))
-        rows[: -k or None, :P] = gradient[k:]
-        rows[-k:, :P] = -gradient[:k]
-        rows[-k:, P] = 1.0
-        return rows
-
-    n_constraints = len(problem.bounds) + (k if problem.epigraph else 0)
-    maxiter = spec.optimize.max_iterations
+    fun, jac, cons, cons_jac = problem.fun, problem.jac, problem.cons, problem.cons_jac
     if method == "SLSQP":
-        constraints: Any = [{"type": "ineq", "fun": cons, "jac": cons_jac}] if n_constraints else []
-        result = scipy.optimize.minimize(
+        constraints: Any = (
+            [{"type": "ineq", "fun": cons, "jac": cons_jac}] if problem.n_constraints else []
+        )
+        return scipy.optimize.minimize(
             fun,
             start,
             jac=jac,
@@ -223,13 +253,13 @@ def optimize(spec: SweepSpec, *, method: str | None = None) -> OptimizationResul
             method="SLSQP",
             options={"maxiter": maxiter, "ftol": 1e-12},
         )
-    elif method == "trust-constr":
+    if method == "trust-constr":
         constraints = (
             [scipy.optimize.NonlinearConstraint(cons, 0.0, np.inf, jac=cons_jac)]
-            if n_constraints
+            if problem.n_constraints
             else []
         )
-        result = scipy.optimize.minimize(
+        return scipy.optimize.minimize(
             fun,
             start,
             jac=jac,
@@ -241,16 +271,20 @@ def optimize(spec: SweepSpec, *, method: str | None = None) -> OptimizationResul
             method="trust-constr",
             options={"maxiter": maxiter, "gtol": 1e-10, "xtol": 1e-10},
         )
-    else:
-        constraints = [{"type": "ineq", "fun": cons}] if n_constraints else []
-        result = scipy.optimize.minimize(
-            fun,
-            start,
-            bounds=bounds,
-            constraints=constraints,
-            method="COBYLA",
-            options={"maxiter": maxiter, "rhobeg": 0.1, "tol": 1e-10},
-        )
+    constraints = [{"type": "ineq", "fun": cons}] if problem.n_constraints else []
+    return scipy.optimize.minimize(
+        fun,
+        start,
+        bounds=bounds,
+        constraints=constraints,
+        method="COBYLA",
+        options={"maxiter": maxiter, "rhobeg": 0.1, "tol": 1e-10},
+    )
+
+
+def _outcome(spec: SweepSpec, problem: _Problem, result: Any, method: str) -> OptimizationResult:
+    """Evaluate the optimiser's best design and assemble the result."""
+    P = len(spec.parameters)
     best = np.clip(result.x[:P], 0.0, 1.0)
     f, g, _ = problem.evaluate(best)
     reported: dict[str, float] = {}
@@ -262,7 +296,7 @@ def optimize(spec: SweepSpec, *, method: str | None = None) -> OptimizationResul
     return OptimizationResult(
         parameters=dict(zip(spec.names, problem.to_si(best).tolist(), strict=True)),
         objective=float(np.max(f)),
-        objective_name=spec.optimize.objective,
+        objective_name=problem.objective_name,
         constraints=reported,
         feasible=bool(np.all(g >= -1e-9)),
         success=bool(result.success),
