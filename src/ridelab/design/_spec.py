@@ -400,39 +400,85 @@ def parse_spec(text: str, *, folder: str | Path = ".") -> SweepSpec:
     SpecError
         For malformed TOML or an invalid field, naming it.
     """
+    data = _validated(text)
+    base = _load_base(data.vehicle, folder)
+    seat = _seat(data.seat)
+    travel = None if data.travel is None else to_si(data.travel, "length", "travel")
+    if travel is not None and not travel > 0:
+        raise SpecError(f"travel: {travel:g} m must be positive")
+    try:
+        iso_2631_1.weighting(data.weighting)
+    except RidelabError as exc:
+        raise SpecError(f"weighting: {exc}") from None
+    metrics = _metrics(data.metrics)
+    if data.chunk_size < 1:
+        raise SpecError(f"chunk_size: {data.chunk_size} must be at least 1")
+    ranges = _ranges(data.parameters, data.sampling.method, base)
+    count = _count(data.sampling, ranges)
+    scenarios = _scenarios(data.scenarios, metrics)
+    constraints = []
+    for i, item in enumerate(data.constraints):
+        if item.max is None and item.min is None:
+            raise SpecError(f"constraints.{i}: give max, min or both")
+        constraints.append(Constraint(item.metric, item.max, item.min))
+    optimize = _optimize_spec(data.optimize, ranges, base)
+    # the vehicle's values too: a resumed sweep must not mix two versions of its file
+    identity = text + "\n" + json.dumps(base.parameters(), sort_keys=True)
+    spec = SweepSpec(
+        text=text,
+        digest=hashlib.sha256(identity.encode()).hexdigest(),
+        base=base,
+        vehicle=data.vehicle,
+        seat=seat,
+        travel=travel,
+        weighting=data.weighting,
+        metrics=metrics,
+        chunk_size=data.chunk_size,
+        method=data.sampling.method,
+        count=count,
+        seed=data.sampling.seed,
+        parameters=ranges,
+        scenarios=scenarios,
+        constraints=tuple(constraints),
+        objectives=tuple(data.objectives),
+        optimize=optimize,
+    )
+    _check_patterns(spec)
+    return spec
+
+
+def _validated(text: str) -> _SpecFile:
+    """Return the spec's TOML, checked for its keys and their types."""
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise SpecError(f"malformed TOML: {exc}") from None
     try:
-        data = _SpecFile.model_validate(raw)
+        return _SpecFile.model_validate(raw)
     except ValidationError as exc:
         raise SpecError(_pydantic_message(exc)) from None
 
-    # the vehicle: a preset name, or a file relative to the spec
-    named = Path(folder) / data.vehicle
-    where = str(named) if named.exists() or data.vehicle.endswith(".toml") else data.vehicle
+
+def _load_base(vehicle: str, folder: str | Path) -> Vehicle | Structure:
+    """Return the spec's vehicle: a preset name, or a file relative to the spec."""
+    named = Path(folder) / vehicle
+    where = str(named) if named.exists() or vehicle.endswith(".toml") else vehicle
     try:
-        base: Vehicle | Structure = load_vehicle_or_structure(where)
+        return load_vehicle_or_structure(where)
     except RidelabError as exc:
         raise SpecError(f"vehicle: {exc}") from None
-    known = base.parameters()
 
-    seat = None
-    if data.seat is not None:
-        if len(data.seat) != 2:
-            raise SpecError(f"seat: expected [x, y], got {len(data.seat)} values")
-        seat = (to_si(data.seat[0], "length", "seat.x"), to_si(data.seat[1], "length", "seat.y"))
-    travel = None if data.travel is None else to_si(data.travel, "length", "travel")
-    if travel is not None and not travel > 0:
-        raise SpecError(f"travel: {travel:g} m must be positive")
 
-    try:
-        iso_2631_1.weighting(data.weighting)
-    except RidelabError as exc:
-        raise SpecError(f"weighting: {exc}") from None
+def _seat(seat: list[float | str] | None) -> tuple[float, float] | None:
+    if seat is None:
+        return None
+    if len(seat) != 2:
+        raise SpecError(f"seat: expected [x, y], got {len(seat)} values")
+    return (to_si(seat[0], "length", "seat.x"), to_si(seat[1], "length", "seat.y"))
 
-    metrics = tuple(data.metrics)
+
+def _metrics(groups: list[str]) -> tuple[str, ...]:
+    metrics = tuple(groups)
     if not metrics:
         raise SpecError(f"metrics: empty; expected some of {', '.join(METRIC_GROUPS)}")
     for group in metrics:
@@ -442,15 +488,18 @@ def parse_spec(text: str, *, folder: str | Path = ".") -> SweepSpec:
                 f"metrics: {group!r} is not a metric group{hint}; expected "
                 f"{', '.join(METRIC_GROUPS)}"
             )
-    if data.chunk_size < 1:
-        raise SpecError(f"chunk_size: {data.chunk_size} must be at least 1")
+    return metrics
 
-    # parameters and sampling
-    if not data.parameters:
+
+def _ranges(
+    parameters: dict[str, _RangeFile], method: str, base: Vehicle | Structure
+) -> tuple[ParameterRange, ...]:
+    """Return the varied parameters, checked against the base and the sampling method."""
+    if not parameters:
         raise SpecError("parameters: name at least one parameter to vary")
-    method = data.sampling.method
+    known = base.parameters()
     ranges = []
-    for name, item in data.parameters.items():
+    for name, item in parameters.items():
         field = f"parameters.{name}"
         if name not in known:
             hint = did_you_mean(name, list(known), n=3, cutoff=0.5)
@@ -470,109 +519,104 @@ def parse_spec(text: str, *, folder: str | Path = ".") -> SweepSpec:
         elif item.count is not None:
             raise SpecError(f"{field}.count: only for grid sampling; give sampling.count")
         ranges.append(ParameterRange(name, low, high, item.count, item.scale))
-    if method == "grid":
-        if data.sampling.count is not None:
-            raise SpecError("sampling.count: a grid takes its counts per parameter")
-        count = math.prod(r.count for r in ranges if r.count is not None)
-    else:
-        if data.sampling.count is None:
-            raise SpecError(f"sampling.count: missing; {method} sampling needs a number of designs")
-        if data.sampling.count < 1:
-            raise SpecError(f"sampling.count: {data.sampling.count}: expected at least 1 design")
-        count = data.sampling.count
+    return tuple(ranges)
 
-    # scenarios
-    if not data.scenarios:
+
+def _count(sampling: _SamplingFile, ranges: tuple[ParameterRange, ...]) -> int:
+    """Return the number of designs: the grid's points, or ``sampling.count``."""
+    if sampling.method == "grid":
+        if sampling.count is not None:
+            raise SpecError("sampling.count: a grid takes its counts per parameter")
+        return math.prod(r.count for r in ranges if r.count is not None)
+    if sampling.count is None:
+        raise SpecError(
+            f"sampling.count: missing; {sampling.method} sampling needs a number of designs"
+        )
+    if sampling.count < 1:
+        raise SpecError(f"sampling.count: {sampling.count}: expected at least 1 design")
+    return sampling.count
+
+
+def _scenarios(items: list[_ScenarioFile], metrics: tuple[str, ...]) -> tuple[Scenario, ...]:
+    """Return the scenarios, each checked, and check that each metric group has its road."""
+    if not items:
         raise SpecError("scenarios: give at least one road with its speeds")
-    scenarios = []
-    for i, item in enumerate(data.scenarios):
+    scenarios: list[Scenario] = []
+    for i, item in enumerate(items):
         field = f"scenarios.{i}"
         if not item.name or "/" in item.name or item.name == "modal":
             raise SpecError(f"{field}.name: {item.name!r}: expected a label without '/'")
         if item.name in {s.name for s in scenarios}:
             raise SpecError(f"{field}.name: {item.name!r} is used twice")
-        try:
-            road = parse_road(item.road)
-        except RidelabError as exc:
-            raise SpecError(f"{field}.road: {exc}") from None
-        if not item.speeds:
-            raise SpecError(f"{field}.speeds: empty")
-        speeds = tuple(to_si(v, "speed", f"{field}.speeds") for v in item.speeds)
-        for v in speeds:
-            if not v > 0:
-                raise SpecError(f"{field}.speeds: {v:g} m/s must be positive")
-        if len({speed_label(v) for v in speeds}) != len(speeds):
-            raise SpecError(f"{field}.speeds: a speed is given twice")
-        kind = "random" if isinstance(road, IsoRoad) else "profile"
-        duration = dt = None
-        if kind == "random":
-            if "ride" not in metrics:
-                raise SpecError(f"{field}: a random road gives ride metrics: add 'ride' to metrics")
-            if item.duration is not None or item.dt is not None:
-                raise SpecError(f"{field}.duration: only for profile roads (time-domain peaks)")
-        else:
-            if "peaks" not in metrics:
-                raise SpecError(f"{field}: a profile road gives peaks: add 'peaks' to metrics")
-            if item.duration is None:
-                raise SpecError(f"{field}.duration: missing; a profile road needs a duration")
-            duration = to_si(item.duration, "time", f"{field}.duration")
-            dt = 1e-3 if item.dt is None else to_si(item.dt, "time", f"{field}.dt")
-            if not (duration > 0 and dt > 0 and dt < duration):
-                raise SpecError(f"{field}: need 0 < dt < duration")
-        scenarios.append(Scenario(item.name, road, item.road, speeds, kind, duration, dt))
+        scenarios.append(_scenario(item, field, metrics))
     for group, kind in (("ride", "random"), ("peaks", "profile")):
         if group in metrics and not any(s.kind == kind for s in scenarios):
             raise SpecError(f"metrics: {group!r} needs a {kind} road among the scenarios")
+    return tuple(scenarios)
 
-    constraints = []
-    for i, item in enumerate(data.constraints):
-        if item.max is None and item.min is None:
-            raise SpecError(f"constraints.{i}: give max, min or both")
-        constraints.append(Constraint(item.metric, item.max, item.min))
-    optimize = None
-    if data.optimize is not None:
-        start = None
-        if data.optimize.start is not None:
-            start = {}
-            for name, value in data.optimize.start.items():
-                if name not in {r.name for r in ranges}:
-                    hint = did_you_mean(name, [r.name for r in ranges], n=3, cutoff=0.5)
-                    raise SpecError(f"optimize.start.{name}: not a varied parameter{hint}")
-                start[name] = to_si(value, _quantity_kind(base, name, KEY_KINDS), name)
-        optimize = OptimizeSpec(
-            data.optimize.objective, data.optimize.method, start, data.optimize.max_iterations
-        )
-    # the vehicle's values too: a resumed sweep must not mix two versions of its file
-    identity = text + "\n" + json.dumps(base.parameters(), sort_keys=True)
-    spec = SweepSpec(
-        text=text,
-        digest=hashlib.sha256(identity.encode()).hexdigest(),
-        base=base,
-        vehicle=data.vehicle,
-        seat=seat,
-        travel=travel,
-        weighting=data.weighting,
-        metrics=metrics,
-        chunk_size=data.chunk_size,
-        method=method,
-        count=count,
-        seed=data.sampling.seed,
-        parameters=tuple(ranges),
-        scenarios=tuple(scenarios),
-        constraints=tuple(constraints),
-        objectives=tuple(data.objectives),
-        optimize=optimize,
-    )
+
+def _scenario(item: _ScenarioFile, field: str, metrics: tuple[str, ...]) -> Scenario:
+    """Return one scenario: its road, its speeds and, for a profile, its time grid."""
+    try:
+        road = parse_road(item.road)
+    except RidelabError as exc:
+        raise SpecError(f"{field}.road: {exc}") from None
+    if not item.speeds:
+        raise SpecError(f"{field}.speeds: empty")
+    speeds = tuple(to_si(v, "speed", f"{field}.speeds") for v in item.speeds)
+    for v in speeds:
+        if not v > 0:
+            raise SpecError(f"{field}.speeds: {v:g} m/s must be positive")
+    if len({speed_label(v) for v in speeds}) != len(speeds):
+        raise SpecError(f"{field}.speeds: a speed is given twice")
+    kind = "random" if isinstance(road, IsoRoad) else "profile"
+    duration = dt = None
+    if kind == "random":
+        if "ride" not in metrics:
+            raise SpecError(f"{field}: a random road gives ride metrics: add 'ride' to metrics")
+        if item.duration is not None or item.dt is not None:
+            raise SpecError(f"{field}.duration: only for profile roads (time-domain peaks)")
+    else:
+        if "peaks" not in metrics:
+            raise SpecError(f"{field}: a profile road gives peaks: add 'peaks' to metrics")
+        if item.duration is None:
+            raise SpecError(f"{field}.duration: missing; a profile road needs a duration")
+        duration = to_si(item.duration, "time", f"{field}.duration")
+        dt = 1e-3 if item.dt is None else to_si(item.dt, "time", f"{field}.dt")
+        if not (duration > 0 and dt > 0 and dt < duration):
+            raise SpecError(f"{field}: need 0 < dt < duration")
+    return Scenario(item.name, road, item.road, speeds, kind, duration, dt)
+
+
+def _optimize_spec(
+    item: _OptimizeFile | None, ranges: tuple[ParameterRange, ...], base: Vehicle | Structure
+) -> OptimizeSpec | None:
+    """Return the ``[optimize]`` table in SI, its start naming varied parameters only."""
+    if item is None:
+        return None
+    start = None
+    if item.start is not None:
+        start = {}
+        names = [r.name for r in ranges]
+        for name, value in item.start.items():
+            if name not in names:
+                hint = did_you_mean(name, names, n=3, cutoff=0.5)
+                raise SpecError(f"optimize.start.{name}: not a varied parameter{hint}")
+            start[name] = to_si(value, _quantity_kind(base, name, KEY_KINDS), name)
+    return OptimizeSpec(item.objective, item.method, start, item.max_iterations)
+
+
+def _check_patterns(spec: SweepSpec) -> None:
+    """Check that every constraint and objective matches some result column."""
     columns = metric_columns(spec)
-    patterns = [(f"constraints.{i}.metric", c.metric) for i, c in enumerate(constraints)]
+    patterns = [(f"constraints.{i}.metric", c.metric) for i, c in enumerate(spec.constraints)]
     patterns += [(f"objectives.{i}", o) for i, o in enumerate(spec.objectives)]
-    if optimize is not None:
-        patterns.append(("optimize.objective", optimize.objective))
+    if spec.optimize is not None:
+        patterns.append(("optimize.objective", spec.optimize.objective))
     for field, pattern in patterns:
         if not fnmatch.filter(columns, pattern):
             hint = did_you_mean(pattern, columns, n=2, cutoff=0.5)
             raise SpecError(f"{field}: {pattern!r} matches no result column{hint}")
-    return spec
 
 
 def _kind_of(base: Vehicle | Structure) -> str:
