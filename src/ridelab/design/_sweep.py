@@ -32,7 +32,7 @@ from __future__ import annotations
 import json
 import logging
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -412,45 +412,16 @@ def run_sweep(
     out = Path(out)
     done, fresh = _prepare_out(out, spec, resume)
     todo = [k for k in range(spec.n_chunks) if k not in done]
-    client = cluster = None
-    if todo and scheduler != "synchronous":
-        client, cluster = _connect(scheduler, workers, connect_timeout)
-    elif scheduler == "synchronous" and workers is not None:
-        raise ParameterError("workers", "only for a local cluster, not with synchronous")
+    client, cluster = _client(scheduler, workers, connect_timeout, bool(todo))
     designs = design_table(spec)
     metadata = _metadata(spec)
-    # pyarrow imports pandas on first use: here, not in the first write, while workers compute
-    import pandas  # noqa: F401
-    import pyarrow.parquet  # noqa: F401
-
+    _import_writer()
     written = len(done)
     futures: list[Any] = []
     bar = _progress(progress, spec.n_chunks, written)
     try:
         out.mkdir(exist_ok=True)
-        if client is None:
-            results: Any = (
-                (k, evaluate_chunk(spec, spec.chunk_ids(k), designs[spec.chunk_ids(k)]))
-                for k in todo
-            )
-        else:
-            from distributed import as_completed
-
-            index = {}
-            for k in todo:
-                ids = spec.chunk_ids(k)
-                future = client.submit(
-                    evaluate_chunk,
-                    spec,
-                    ids,
-                    designs[ids],
-                    key=f"ridelab-sweep-{spec.digest[:12]}-{k}",
-                    pure=False,
-                )
-                index[future.key] = k
-                futures.append(future)
-            results = ((index[f.key], _result(f, index[f.key])) for f in as_completed(futures))
-        for k, frame in results:
+        for k, frame in _chunk_results(spec, todo, designs, client, futures):
             _write_part(out, k, frame, metadata)
             written += 1
             if bar is not None:
@@ -464,15 +435,64 @@ def run_sweep(
             out.rmdir()  # nothing was written: leave nothing behind
         raise
     finally:
-        if bar is not None:
-            bar.stop()
-        if client is not None:
-            if futures:
-                client.cancel(futures)
-            client.close()
-        if cluster is not None:
-            cluster.close()
+        _shut_down(bar, client, cluster, futures)
     return SweepSummary(out, spec.n_designs, spec.n_chunks, len(done), len(todo))
+
+
+def _client(
+    scheduler: str | None, workers: int | None, timeout: float, needed: bool
+) -> tuple[Any, Any]:
+    """Return the Dask client and the cluster it owns, both None when none is needed."""
+    if needed and scheduler != "synchronous":
+        return _connect(scheduler, workers, timeout)
+    if scheduler == "synchronous" and workers is not None:
+        raise ParameterError("workers", "only for a local cluster, not with synchronous")
+    return None, None
+
+
+def _import_writer() -> None:
+    """Import what the first write needs, before the workers compute."""
+    # pyarrow imports pandas on first use: here, not in the first write, while workers compute
+    import pandas  # noqa: F401
+    import pyarrow.parquet  # noqa: F401
+
+
+def _chunk_results(
+    spec: SweepSpec, todo: list[int], designs: FloatArray, client: Any, futures: list[Any]
+) -> Iterator[tuple[int, Any]]:
+    """Return the ``(chunk, columns)`` of each chunk as it completes, here or on ``client``."""
+    if client is None:
+        return (
+            (k, evaluate_chunk(spec, spec.chunk_ids(k), designs[spec.chunk_ids(k)])) for k in todo
+        )
+    from distributed import as_completed
+
+    index = {}
+    for k in todo:
+        ids = spec.chunk_ids(k)
+        future = client.submit(
+            evaluate_chunk,
+            spec,
+            ids,
+            designs[ids],
+            key=f"ridelab-sweep-{spec.digest[:12]}-{k}",
+            pure=False,
+        )
+        index[future.key] = k
+        futures.append(future)
+    return ((index[f.key], _result(f, index[f.key])) for f in as_completed(futures))
+
+
+def _shut_down(bar: Any, client: Any, cluster: Any, futures: list[Any]) -> None:
+    """Stop the progress bar, cancel what is left, close the client and its cluster."""
+    if bar is not None:
+        bar.stop()
+    if client is not None:
+        if futures:
+            client.cancel(futures)
+        client.close()
+    if cluster is not None:
+        cluster.close()
 
 
 def _result(future: Any, chunk: int) -> Any:
