@@ -167,6 +167,38 @@ def test_frf_points_recover_the_parameters(kind):
     assert fit.residuals[0].unit == "m/s^2/m"
 
 
+def test_frf_values_of_a_fit_are_those_of_the_rebuilt_model():
+    """Noisy FRF data, tire-force rows that vary with the tire rate: the fit's model values
+    are the direct solve (M s^2 + C s + K) Q = Kr + s Cr of the fitted vehicle, rebuilt."""
+    names = ["body.mass", "wheel.tire_rate", "wheel.damping"]
+    model = build_model(QUARTER_CAR)
+    f = np.array([0.9, 2.0, 6.0, 11.0])
+    rng = np.random.default_rng(11)
+    data = []
+    for output in ("body.bounce_acceleration", "wheel.tire_force"):
+        i = model.channel_labels.index(output)
+        for fk in f:
+            h = _direct_frf(model, 2 * np.pi * fk)[i, 0] * (1 + 0.02 * rng.standard_normal())
+            data.append(FrfPoint(output, "wheel", fk, value=h))
+    fit = identify(QUARTER_CAR, off_centre_bounds(QUARTER_CAR, names), data)
+    fitted = build_model(fit.vehicle)
+    for k, datum in enumerate(data):
+        i = fitted.channel_labels.index(datum.output)
+        h = _direct_frf(fitted, 2 * np.pi * datum.frequency_hz)[i, 0]
+        real, imag = fit.residuals[2 * k], fit.residuals[2 * k + 1]
+        assert (real.quantity, imag.quantity) == ("real", "imag")
+        assert complex(real.model, imag.model) == pytest.approx(h, rel=1e-9)
+
+
+def _direct_frf(model, omega: float) -> np.ndarray:
+    """All channels per unit road input at ``omega``, by one complex solve, ``(channels, m)``."""
+    s = 1j * omega
+    Q = np.linalg.solve(model.M * s**2 + model.C * s + model.K, model.Kr + s * model.Cr)
+    unit = np.eye(model.n_inputs)
+    # the channels' rows act on [q, q', q'', r, r']
+    return model.channel_matrix @ np.concatenate([Q, s * Q, s**2 * Q, unit, s * unit])
+
+
 # ---------------------------------------------------------------- uncertainty
 
 
