@@ -118,3 +118,48 @@ def test_a_family_varies_a_parameter_by_any_of_its_names():
         HALF, {"front.damping_per_wheel": [750.0, 1500.0]}, spectrum, 20.0
     )
     assert np.array_equal(by_axle.weighted_acceleration_rms, by_wheel.weighted_acceleration_rms)
+
+
+def test_a_sweep_spec_and_identify_take_the_explicit_names(tmp_path):
+    from ridelab.cli._identify import parse_unknown
+    from ridelab.design import identify, parse_spec
+    from ridelab.design._sweep import evaluate_designs
+
+    text = """\
+vehicle = "{vehicle}"
+metrics = ["ride"]
+[sampling]
+method = "grid"
+[parameters]
+"{name}" = {{ low = "{low}", high = "{high}", count = 2 }}
+[[scenarios]]
+name = "C"
+road = "iso8608:class=C"
+speeds = ["72 km/h"]
+"""
+    vehicle = (tmp_path / "half.toml").resolve()
+    vehicle.write_text(open("examples/half-car.toml").read())
+    axle = parse_spec(
+        text.format(vehicle=vehicle, name="front.damping", low="1 kN*s/m", high="3 kN*s/m")
+    )
+    wheel = parse_spec(
+        text.format(
+            vehicle=vehicle, name="front.damping_per_wheel", low="500 N*s/m", high="1.5 kN*s/m"
+        )
+    )
+    a = evaluate_designs(axle, np.array([[1000.0], [3000.0]]))
+    w = evaluate_designs(wheel, np.array([[500.0], [1500.0]]))
+    assert np.array_equal(
+        a["C/72kmh/weighted_acceleration_rms"], w["C/72kmh/weighted_acceleration_rms"]
+    )
+    # identify --unknown reads the name's own unit and meaning
+    assert parse_unknown("front.spring_rate_per_wheel:5 kN/m:30 kN/m", HALF) == (
+        "front.spring_rate_per_wheel",
+        (5000.0, 30000.0),
+    )
+    with pytest.raises(ParameterError, match=r"front\.sprng_rate"):
+        parse_unknown("front.sprng_rate:1:2", HALF)
+    measured = [m.eigenvalue for m in ridelab.modal_analysis(ridelab.build_model(HALF)).modes]
+    start = HALF.with_parameters({"front.spring_rate_per_wheel": 12e3})
+    fit = identify(start, ["front.spring_rate_per_wheel"], measured)
+    assert fit.estimates["front.spring_rate_per_wheel"] == pytest.approx(15e3, rel=1e-6)

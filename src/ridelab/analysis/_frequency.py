@@ -95,6 +95,15 @@ class FrequencyResponse:
         )
         return np.moveaxis(self.fresp, -1, -3)[index]
 
+    def __array__(self, dtype: Any = None, copy: Any = None) -> NDArray[np.complex128]:
+        """Return the former array ``H[v, k, i, j]`` of :func:`frequency_response_batch`."""
+        warnings.warn(
+            "frequency_response_batch returns a FrequencyResponse: use .fresp[v, i, j, k]",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return np.asarray(np.moveaxis(self.fresp, -1, -3), dtype=dtype)
+
     def to_dataframe(self) -> Any:
         """Return a long :class:`pandas.DataFrame`: a row per output, input and frequency.
 

@@ -72,8 +72,9 @@ class VariantFamily:
     origin
         The base model with its seat, stacked on ``outputs`` (a batch of one).
     slopes
-        For an affine family, the derivatives of ``origin``'s arrays by each varied
-        parameter, stacked on the first axis ``(P, ...)``; else None.
+        For an affine family, the derivatives of ``origin``'s second-order arrays by each
+        varied parameter, each array flattened and all side by side, ``(P, total)``: a
+        stack of variants is then one product; else None.
     """
 
     base: Vehicle | Structure
@@ -85,7 +86,7 @@ class VariantFamily:
     corners: tuple[str, ...]
     template: str
     origin: LinearStack
-    slopes: LinearStack | None
+    slopes: FloatArray | None
 
     @classmethod
     def build(
@@ -128,23 +129,14 @@ class VariantFamily:
         model, origin = _ride_stack(base, {}, seat, outputs)
         slopes = None
         if affine and names:
-            columns = []
+            rows = []
             for name, value in zip(names, base_values, strict=True):
                 # the family is affine, so any step is exact up to rounding: the value's own
                 # size, but never a tiny one (a denormal step turns rounding into the slope)
                 step = max(abs(value), 1.0)
                 shifted = _ride_stack(base, {name: value + step}, seat, origin.outputs)[1]
-                columns.append(
-                    {
-                        f: (getattr(shifted, f) - getattr(origin, f)) / step
-                        for f in SECOND_ORDER_FIELDS
-                    }
-                )
-            slopes = replace(
-                origin,
-                **{f: np.concatenate([c[f] for c in columns]) for f in SECOND_ORDER_FIELDS},
-                input_positions=np.zeros((len(names), *origin.input_positions.shape[1:])),
-            )
+                rows.append((_flat(shifted) - _flat(origin)) / step)
+            slopes = np.stack(rows)
         return cls(
             base=base,
             names=names,
@@ -157,6 +149,11 @@ class VariantFamily:
             origin=origin,
             slopes=slopes,
         )
+
+    @property
+    def origin_size(self) -> int:
+        """Return the number of entries of the second-order arrays of one variant."""
+        return sum(getattr(self.origin, f)[0].size for f in SECOND_ORDER_FIELDS)
 
     def model(self, values: ArrayLike) -> LinearModel:
         """Return the full :class:`~ridelab.LinearModel` of one variant (``values``: ``(P,)``)."""
@@ -175,17 +172,24 @@ class VariantFamily:
         if values.shape[1] != len(self.names):
             raise ParameterError("values", f"{values.shape[1]} columns for {len(self.names)}")
         if self.affine:
-            delta = values - self.base_values
-            fields = {
-                f: getattr(self.origin, f)[0] + np.tensordot(delta, getattr(self.slopes, f), axes=1)
-                if self.slopes is not None
-                else np.repeat(getattr(self.origin, f), V, axis=0)
-                for f in SECOND_ORDER_FIELDS
-            }
+            flat = np.broadcast_to(_flat(self.origin), (V, self.origin_size))
+            if self.slopes is not None:
+                flat = flat + (values - self.base_values) @ self.slopes
+            fields, start = {}, 0
+            for f in SECOND_ORDER_FIELDS:
+                shape = getattr(self.origin, f).shape[1:]
+                size = int(np.prod(shape))
+                fields[f] = flat[:, start : start + size].reshape(V, *shape)
+                start += size
             positions = np.repeat(self.origin.input_positions, V, axis=0)
             return replace(self.origin, **fields, input_positions=positions)
         models = [ride_outputs(self.model(row), self.seat)[0] for row in values]
         return LinearStack.from_models(models, self.outputs)
+
+
+def _flat(stack: LinearStack) -> FloatArray:
+    """Return the second-order arrays of a stack of one, flattened and side by side."""
+    return np.concatenate([getattr(stack, f)[0].ravel() for f in SECOND_ORDER_FIELDS])
 
 
 def _ride_stack(

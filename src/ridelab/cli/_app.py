@@ -135,8 +135,7 @@ def check_command(
             note = (
                 f"coil: G d^4 / (8 D^3 n), d = {_g(c.wire_diameter)} m, "
                 f"D = {_g(c.mean_diameter)} m, n = {_g(c.active_coils)}, "
-                f"G = {_g(c.shear_modulus)} Pa; a value given for {key} replaces the coil; "
-                + note
+                f"G = {_g(c.shear_modulus)} Pa; a value given for {key} replaces the coil; " + note
             )
         table.add_row(key, repr(value), unit, note)
     console.print(table)

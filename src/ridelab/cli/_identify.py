@@ -19,10 +19,10 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from .._errors import ParameterError, did_you_mean
-from .._units import SI_SYMBOL, to_si
-from ..models._files import KEY_KINDS, load_vehicle
-from ..models._vehicle import Vehicle, unit_of
+from .._errors import ParameterError
+from .._units import SI_SYMBOL, to_si_in
+from ..models._files import load_vehicle
+from ..models._vehicle import FIELD_UNITS, Vehicle, field_of, unit_of
 
 if TYPE_CHECKING:
     from ..design._identify import Identification
@@ -31,7 +31,7 @@ __all__ = ["identify_command", "parse_unknown"]
 
 
 def parse_unknown(
-    text: str, parameters: list[str] | None = None
+    text: str, vehicle: Vehicle | None = None
 ) -> tuple[str, tuple[float, ...] | None]:
     """Read ``NAME``, ``NAME:LOW:HIGH`` or ``NAME:LOW:HIGH:INITIAL``.
 
@@ -69,16 +69,19 @@ def parse_unknown(
         )
     if len(parts) == 1:
         return name, None
-    if parameters is not None and name not in parameters:
-        hint = did_you_mean(name, parameters, n=3, cutoff=0.5)
-        raise ParameterError("unknown", f"{name!r} is not a parameter of this vehicle{hint}")
-    field = name.split(".", 1)[-1]
-    if field not in KEY_KINDS:
+    if vehicle is not None:
+        try:
+            unit = vehicle.parameter_unit(name)
+        except ParameterError as exc:
+            raise ParameterError("unknown", f"{name!r}: {exc.problem}") from None
+    elif field_of(name) in FIELD_UNITS:
+        unit = unit_of(name)
+    else:
         raise ParameterError("unknown", f"{name!r} is not a vehicle parameter")
-    kind = KEY_KINDS[field]
     what = ("lower bound", "upper bound", "initial value")
     values = tuple(
-        to_si(part, kind, f"{name} {label}") for part, label in zip(parts[1:], what, strict=False)
+        to_si_in(part, unit, f"{name} {label}")
+        for part, label in zip(parts[1:], what, strict=False)
     )
     return name, values
 
@@ -123,9 +126,8 @@ def identify_command(
     if not data:
         raise ParameterError("data", "missing; give --data FILE (.toml or .csv)")
     car = load_vehicle(vehicle)
-    parameters = list(car.parameters())
-    unknowns = dict(parse_unknown(text, parameters) for text in unknown)
-    if len(unknowns) < len(unknown):
+    unknowns = dict(parse_unknown(text, car) for text in unknown)
+    if len({car.resolve(name)[0] for name in unknowns}) < len(unknown):
         raise ParameterError("unknown", "a parameter is named twice")
     result = identify(car, unknowns, read_modal_data(data), tolerance=tolerance)
     if as_json:

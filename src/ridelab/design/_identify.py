@@ -309,19 +309,19 @@ def _unknowns(vehicle: Vehicle, unknowns: Any) -> list[Unknown]:
         raise ParameterError("unknowns", f"expected a mapping or a list of names, got {unknowns!r}")
     if not items:
         raise ParameterError("unknowns", "empty; name at least one parameter to identify")
-    known = vehicle.parameters()
     checked, seen = [], set()
     for item in items:
         name = item.name
-        if not isinstance(name, str) or name not in known:
-            hint = did_you_mean(str(name), list(known), n=3, cutoff=0.5)
-            raise ParameterError(
-                "unknowns", f"{name!r} is not a parameter of this {vehicle.template}{hint}"
-            )
-        if name in seen:
+        if not isinstance(name, str):
+            raise ParameterError("unknowns", f"{name!r} is not a parameter name")
+        try:
+            key = vehicle.resolve(name)[0]
+        except ParameterError as exc:
+            raise ParameterError("unknowns", f"{name!r} {exc.problem}") from None
+        if key in seen:
             raise ParameterError("unknowns", f"{name!r} is named twice")
-        seen.add(name)
-        checked.append(_bounded(item, known[name]))
+        seen.add(key)
+        checked.append(_bounded(item, vehicle.parameter(name)))
     return checked
 
 

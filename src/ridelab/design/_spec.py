@@ -53,9 +53,9 @@ from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from .._errors import ParameterError, RidelabError, did_you_mean
-from .._units import to_si
+from .._units import to_si, to_si_in
 from ..analysis._ride import ride_outputs
-from ..models._files import KEY_KINDS, load_vehicle_or_structure
+from ..models._files import load_vehicle_or_structure
 from ..models._structure import Structure
 from ..models._templates import build_model
 from ..models._vehicle import Vehicle
@@ -85,15 +85,6 @@ FloatArray = NDArray[np.float64]
 
 #: Metric groups a spec may ask for.
 METRIC_GROUPS = ("ride", "peaks", "modal")
-#: Quantity kind of a user model's parameter, by its SI unit.
-_UNIT_KINDS = {
-    "kg": "mass",
-    "kg*m^2": "inertia",
-    "m": "length",
-    "N/m": "stiffness",
-    "N*s/m": "damping",
-    "N*m/rad": "rotational_stiffness",
-}
 
 
 class SpecError(RidelabError, ValueError):
@@ -497,16 +488,19 @@ def _ranges(
     """Return the varied parameters, checked against the base and the sampling method."""
     if not parameters:
         raise SpecError("parameters: name at least one parameter to vary")
-    known = base.parameters()
     ranges = []
+    named: dict[str, str] = {}
     for name, item in parameters.items():
         field = f"parameters.{name}"
-        if name not in known:
-            hint = did_you_mean(name, list(known), n=3, cutoff=0.5)
-            raise SpecError(f"{field}: not a parameter of this {_kind_of(base)}{hint}")
-        kind = _quantity_kind(base, name, KEY_KINDS)
-        low = to_si(item.low, kind, f"{field}.low")
-        high = to_si(item.high, kind, f"{field}.high")
+        try:
+            key, unit = base.resolve(name)[0], base.parameter_unit(name)
+        except ParameterError as exc:
+            raise SpecError(f"{field}: {exc.problem.removeprefix('is ')}") from None
+        if key in named:
+            raise SpecError(f"{field}: names the same parameter as {named[key]}")
+        named[key] = name
+        low = to_si_in(item.low, unit, f"{field}.low")
+        high = to_si_in(item.high, unit, f"{field}.high")
         if not low < high:
             raise SpecError(f"{field}: empty range: low {low:g} must be below high {high:g} (SI)")
         if item.scale == "log" and not low > 0:
@@ -602,7 +596,7 @@ def _optimize_spec(
             if name not in names:
                 hint = did_you_mean(name, names, n=3, cutoff=0.5)
                 raise SpecError(f"optimize.start.{name}: not a varied parameter{hint}")
-            start[name] = to_si(value, _quantity_kind(base, name, KEY_KINDS), name)
+            start[name] = to_si_in(value, base.parameter_unit(name), name)
     return OptimizeSpec(item.objective, item.method, start, item.max_iterations)
 
 
@@ -617,17 +611,6 @@ def _check_patterns(spec: SweepSpec) -> None:
         if not fnmatch.filter(columns, pattern):
             hint = did_you_mean(pattern, columns, n=2, cutoff=0.5)
             raise SpecError(f"{field}: {pattern!r} matches no result column{hint}")
-
-
-def _kind_of(base: Vehicle | Structure) -> str:
-    return base.template if isinstance(base, Vehicle) else "model"
-
-
-def _quantity_kind(base: Vehicle | Structure, name: str, key_kinds: dict[str, str]) -> str:
-    if isinstance(base, Vehicle):
-        return key_kinds[name.split(".", 1)[-1]]
-    unit = {q.name: q.unit for q in base.quantities()}[name]
-    return _UNIT_KINDS.get(unit, "count")
 
 
 def metric_columns(spec: SweepSpec) -> list[str]:

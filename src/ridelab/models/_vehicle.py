@@ -23,6 +23,7 @@ from .._units import format_si, to_si_in
 
 __all__ = [
     "COIL_FIELDS",
+    "FIELD_UNITS",
     "PER_WHEEL_FIELDS",
     "TEMPLATES",
     "Body",
@@ -31,6 +32,8 @@ __all__ = [
     "TemplateSpec",
     "Vehicle",
     "coil_spring_rate",
+    "field_of",
+    "unit_of",
 ]
 
 Template = Literal["quarter-car", "bounce-pitch", "half-car", "full-car"]
@@ -63,7 +66,7 @@ COIL_FIELDS = ("wire_diameter", "mean_diameter", "active_coils", "shear_modulus"
 _SUFFIXES = ("_per_wheel", "_per_axle")
 
 
-def _field_of(name: str) -> str:
+def field_of(name: str) -> str:
     """Return the field a dotted name is of: ``spring_rate`` for ``front.spring_rate_per_wheel``."""
     field = name.rsplit(".", 1)[-1]
     for suffix in _SUFFIXES:
@@ -78,7 +81,7 @@ def unit_of(name: str) -> str:
     Explicit per-wheel and per-axle names and a coil's fields (``front.coil.active_coils``)
     have their field's unit; an unknown name has ``""``.
     """
-    return FIELD_UNITS.get(_field_of(name), ("", ""))[0]
+    return FIELD_UNITS.get(field_of(name), ("", ""))[0]
 
 
 def _check(obj: Any) -> None:
@@ -477,20 +480,23 @@ class Vehicle:
         for suffix, factor in (("_per_wheel", float(wheels)), ("_per_axle", wheels / 2.0)):
             base = f"{group}.{field.removesuffix(suffix)}"
             if field.endswith(suffix) and base in known:
-                if _field_of(name) == "anti_roll_rate":  # an anti-roll bar is an axle's
+                if field_of(name) == "anti_roll_rate":  # an anti-roll bar is an axle's
                     if suffix == "_per_wheel":
                         break
                     return base, 1.0
                 if suffix == "_per_axle" and self.template == "quarter-car":
                     raise ParameterError(name, "a quarter car's corner is one wheel, not an axle")
                 return base, factor
-        names = list(known) + [
+        # the template's own names first: the explicit ones only where none is close
+        aliases = [
             f"{key}{suffix}"
             for key in known
-            if _field_of(key) in PER_WHEEL_FIELDS
+            if field_of(key) in PER_WHEEL_FIELDS
             for suffix in _SUFFIXES
         ]
-        hint = did_you_mean(name, names, n=3, cutoff=0.5)
+        hint = did_you_mean(name, list(known), n=3, cutoff=0.5) or did_you_mean(
+            name, aliases, n=3, cutoff=0.5
+        )
         raise ParameterError(name, f"is not a parameter of this {self.template}{hint}")
 
     def parameter(self, name: str) -> float:

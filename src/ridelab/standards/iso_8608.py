@@ -32,6 +32,8 @@ rounding; the profile is periodic with period ``N dx``.
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -143,6 +145,15 @@ class Synthesis:
     n: FloatArray
     amplitudes: FloatArray
     phases: FloatArray
+
+    def __iter__(self) -> Iterator[FloatArray]:
+        """Unpack as ``x, z, amplitudes, phases`` (the former tuple; use the attributes)."""
+        warnings.warn(
+            "synthesize returns a Synthesis: use .x, .z, .amplitudes and .phases",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return iter((self.x, self.z, self.amplitudes, self.phases))
 
     def to_dataframe(self) -> Any:
         """Return the profile as a :class:`pandas.DataFrame`: ``distance``, ``elevation`` [m]."""
