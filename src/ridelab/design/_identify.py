@@ -235,6 +235,27 @@ class Identification:
     n_evaluations: int
     vehicle: Vehicle
 
+    def to_dataframe(self) -> Any:
+        """Return the estimates as a :class:`pandas.DataFrame`, a row per unknown.
+
+        Columns ``parameter``, ``estimate``, ``standard_error``, ``lower``, ``upper``,
+        ``initial``, ``at_bound`` and ``unit`` (SI).
+        """
+        import pandas as pd  # heavy: only when a table is asked for
+
+        return pd.DataFrame(
+            {
+                "parameter": list(self.names),
+                "estimate": [self.estimates[n] for n in self.names],
+                "standard_error": [self.standard_errors[n] for n in self.names],
+                "lower": [self.bounds[n][0] for n in self.names],
+                "upper": [self.bounds[n][1] for n in self.names],
+                "initial": [self.initial[n] for n in self.names],
+                "at_bound": [n in self.at_bounds for n in self.names],
+                "unit": [unit_of(n) for n in self.names],
+            }
+        )
+
     def to_dict(self) -> dict[str, Any]:
         """Return the result as plain JSON-ready data (non-finite numbers as null)."""
 

@@ -64,6 +64,26 @@ class OptimizationResult:
     evaluations: int
     method: str
 
+    def to_dataframe(self) -> Any:
+        """Return the optimum as a one-row :class:`pandas.DataFrame`.
+
+        A column per parameter, ``objective`` (named in ``objective_name``), a column per
+        constraint, and ``feasible``, ``success``, ``iterations``, ``evaluations``.
+        """
+        import pandas as pd  # heavy: only when a table is asked for
+
+        row: dict[str, Any] = dict(self.parameters)
+        row["objective"] = self.objective
+        row["objective_name"] = self.objective_name
+        row |= {f"constraint.{k}": v for k, v in self.constraints.items()}
+        row |= {
+            "feasible": self.feasible,
+            "success": self.success,
+            "iterations": self.iterations,
+            "evaluations": self.evaluations,
+        }
+        return pd.DataFrame([row])
+
     def to_dict(self) -> dict[str, Any]:
         """Return the ``ridelab optimize --json`` contract."""
         return {

@@ -113,6 +113,10 @@ class SweepSummary:
     skipped: int
     evaluated: int
 
+    def to_dataframe(self) -> Any:
+        """Return the sweep's results as a :class:`pandas.DataFrame` (read from ``out``)."""
+        return read_results(self.out)
+
 
 #: Families by spec digest, kept per process: a worker builds each once.
 _FAMILIES: dict[str, Any] = {}

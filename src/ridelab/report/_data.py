@@ -426,6 +426,19 @@ class ReportData:
         """The report's title: the vehicle's name, or its template."""
         return self.name or self.template or "user-defined model"
 
+    def to_dataframe(self) -> Any:
+        """Return the published values beside ridelab's, a row each (empty without any).
+
+        Columns ``quantity``, ``where``, ``unit``, ``published``, ``ridelab``,
+        ``relative_difference``, ``status``, ``note``.
+        """
+        import pandas as pd  # heavy: only when a table is asked for
+
+        columns = ["quantity", "where", "unit", "published", "ridelab"]
+        columns += ["relative_difference", "status", "note"]
+        rows = [[getattr(row, c) for c in columns] for row in self.published]
+        return pd.DataFrame(rows, columns=columns)
+
     def to_dict(self) -> dict[str, Any]:
         """Return every number of the report as JSON-ready data (``report.json``)."""
         return {
