@@ -68,11 +68,11 @@ def frf_benchmark() -> list[str]:
     omega = 2 * np.pi * np.geomspace(0.05, 100.0, 10_000)
     system = ridelab.displacement_input_form(model)
     sys = control.ss(system.A, system.B, system.Cy, system.Dy)
-    ours = ridelab.frequency_response(model, omega).H
+    ours = ridelab.frequency_response(model, omega).fresp  # (p, m, K)
     peer = control.frequency_response(sys, omega)
-    H = np.moveaxis(peer.magnitude * np.exp(1j * peer.phase), -1, 0)
-    H = H + 1j * omega[:, None, None] * system.Ey[None]
-    scale = np.max(np.abs(ours), axis=(0, 2), keepdims=True)
+    H = peer.magnitude * np.exp(1j * peer.phase)  # (p, m, K), python-control's order too
+    H = H + 1j * omega[None, None, :] * system.Ey[:, :, None]
+    scale = np.max(np.abs(ours), axis=(1, 2), keepdims=True)
     difference = float(np.max(np.abs(ours - H) / np.maximum(scale, 1e-300)))
     t_ours = median_time(lambda: ridelab.frequency_response(model, omega), 7)
     t_peer = median_time(lambda: control.frequency_response(sys, omega), 3)

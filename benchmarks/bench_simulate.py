@@ -592,10 +592,10 @@ def bench_single(report: Report, sizes: Sizes) -> None:
                 ]
             )
         t_busy, t_busy_1 = busy["default"][0], busy["1 thread"][0]
-        assert result.channels == system.outputs
-        d_ls, ch_ls = max_rel_diff(result.outputs, y_ls, result.channels)
-        d_fr, ch_fr = max_rel_diff(result.outputs, y_fr, result.channels)
-        d_peers, ch_peers = max_rel_diff(y_fr, y_ls, result.channels)
+        assert result.output_labels == system.outputs
+        d_ls, ch_ls = max_rel_diff(result.outputs, y_ls, result.output_labels)
+        d_fr, ch_fr = max_rel_diff(result.outputs, y_fr, result.output_labels)
+        d_peers, ch_peers = max_rel_diff(y_fr, y_ls, result.output_labels)
         speed_ls = t_ls.median / t_rl.median
         speed_fr = t_fr.median / t_rl.median
         report.rows.append(

@@ -236,8 +236,8 @@ def _damped_modes(analysis: Any) -> Iterator[tuple[str, complex, float, float, f
         yield (
             mode.label,
             mode.eigenvalue,
-            mode.natural_frequency,
-            mode.damped_frequency,
+            mode.natural_frequency_rad_s,
+            mode.damped_frequency_rad_s,
             mode.damping_ratio,
             mode.shape,
         )
@@ -252,7 +252,7 @@ def _overdamped_modes(analysis: Any) -> Iterator[tuple[str, float, Any]]:
 def _undamped_modes(analysis: Any) -> Iterator[tuple[str, float, Any, Any, float | None]]:
     """(label, frequency [rad/s], shape, M-normalised shape, node [m] or None)."""
     for mode in analysis.undamped:
-        yield mode.label, mode.frequency, mode.shape, mode.normalized_shape(), mode.node
+        yield mode.label, mode.frequency_rad_s, mode.shape, mode.normalized_shape(), mode.node
 
 
 def _canonical(shape: Any) -> np.ndarray:
@@ -360,18 +360,18 @@ def _linear(table: _Table, name: str, model: Any) -> None:
 def _frf(model: Any, omega: np.ndarray) -> tuple[np.ndarray, Sequence[str], Sequence[str]]:
     """H as (output, input, frequency), with the output and input labels."""
     response = ridelab.frequency_response(model, omega)
-    return np.moveaxis(response.H, 0, -1), response.outputs, response.inputs
+    return response.fresp, response.output_labels, response.input_labels
 
 
 def _road_frf(model: Any, omega: np.ndarray) -> tuple[np.ndarray, Sequence[str], Sequence[str]]:
     """Return the road FRF (tyres summed with their delays) as (output, input, frequency)."""
     response = ridelab.road_frequency_response(model, omega, ROAD_SPEED)
-    return np.moveaxis(response.H, 0, -1), response.outputs, response.inputs
+    return response.fresp, response.output_labels, response.input_labels
 
 
 def _batch_frf(models: Sequence[Any], omega: np.ndarray) -> np.ndarray:
     """Return the batch FRF as (variant, output, input, frequency)."""
-    return np.moveaxis(ridelab.frequency_response_batch(models, omega), 1, -1)
+    return ridelab.frequency_response_batch(models, omega).fresp
 
 
 def _transfer_at(
@@ -381,7 +381,7 @@ def _transfer_at(
     tf = ridelab.transfer_functions(model)
     numerators = np.asarray(tf.numerators)  # (output, input, coefficient), highest power first
     values = np.apply_along_axis(lambda c: np.polyval(c, s), -1, numerators)
-    return values, np.polyval(tf.denominator, s), tf.outputs, tf.inputs
+    return values, np.polyval(tf.denominator, s), tf.output_labels, tf.input_labels
 
 
 def _units(model: Any) -> dict[str, str]:
@@ -393,8 +393,8 @@ def _units(model: Any) -> dict[str, str]:
 def _harmonic(model: Any, omega: float) -> tuple[np.ndarray, np.ndarray]:
     """Steady amplitudes and phases of every channel under a 10 mm sine with the delays."""
     phases = omega / ROAD_SPEED * ridelab.input_lags(model)
-    amplitude, phase = ridelab.harmonic_steady_state(model, omega, 0.01, phases)
-    return np.asarray(amplitude), np.asarray(phase)
+    steady = ridelab.harmonic_steady_state(model, omega, 0.01, phases)
+    return np.asarray(steady.amplitude), np.asarray(steady.phase)
 
 
 def _frf_table(
@@ -475,7 +475,7 @@ def _road_response(model: Any) -> tuple[np.ndarray, np.ndarray, Sequence[str]]:
     spectrum = iso_8608.class_spectrum("C")
     response = ridelab.road_response(model, spectrum, ROAD_SPEED, frequency_hz=ROAD_PSD_HZ)
     full = ridelab.road_response(model, spectrum, ROAD_SPEED)
-    return np.asarray(response.psd), np.asarray(full.rms()), response.outputs
+    return np.asarray(response.psd), np.asarray(full.rms()), response.output_labels
 
 
 def _ride(table: _Table, name: str, model: Any, source: Any) -> None:
@@ -527,7 +527,7 @@ def _signal_rows(table: _Table, group: str, x: np.ndarray, **kw: Any) -> None:
 
 def _batch_stats(batch: Any) -> tuple[np.ndarray, np.ndarray, Sequence[str]]:
     """RMS and peak as (variant, channel), with the channel labels."""
-    return np.asarray(batch.rms), np.asarray(batch.peak), batch.channels
+    return np.asarray(batch.rms), np.asarray(batch.peak), batch.output_labels
 
 
 def _nonlinearities(model: Any) -> list[Any]:
@@ -552,7 +552,8 @@ def _simulation(table: _Table, name: str, model: Any, variants: list[Any]) -> No
         for label, x in _channels(result, labels):
             family = f"sim/{name}/{road_name}/[{units[label]}]"
             _signal_rows(table, f"sim/{name}/{road_name}/{label}", x, family=family)
-    q0, qdot0 = ridelab.mode_initial_state(model, 1)
+    initial = ridelab.mode_initial_state(model, 1)
+    q0, qdot0 = initial.q0, initial.qdot0
     free_t = ridelab.time_grid(FREE_DURATION, dt)
     free = ridelab.simulate(model, free_t, q0=q0, qdot0=qdot0)
     table.values(f"free/{name}/q0", model.coordinates, q0)
@@ -583,7 +584,7 @@ def _simulation(table: _Table, name: str, model: Any, variants: list[Any]) -> No
 def _spectrum(table: _Table, group: str, x: np.ndarray, fs: float) -> None:
     """Welch PSD (boxcar, no detrend) at a few bins, its power and its peaks."""
     spectrum = ridelab.psd(x, fs=fs, window="boxcar", detrend=False)
-    frequency, density = np.asarray(spectrum.frequency), np.asarray(spectrum.density)
+    frequency, density = np.asarray(spectrum.frequency_hz), np.asarray(spectrum.density)
     for k in np.linspace(0, frequency.size // 8, 7).astype(int):
         table.add(f"{group}/density", f"bin{k}", density[k])
         table.add(f"{group}/frequency", f"bin{k}", frequency[k])

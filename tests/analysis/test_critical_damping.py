@@ -76,7 +76,7 @@ def critical_half_car() -> ridelab.LinearModel:
 
 
 def direct(model: ridelab.LinearModel, omega: np.ndarray) -> np.ndarray:
-    """Every channel per unit road input by the direct solve, written out: ``(K, p, m)``."""
+    """Every channel per unit road input by the direct solve, written out: ``(p, m, K)``."""
     n, m = model.n_dof, model.n_inputs
     rows = model.channel_matrix
     Dq, Dv, Da = rows[:, :n], rows[:, n : 2 * n], rows[:, 2 * n : 3 * n]
@@ -86,12 +86,12 @@ def direct(model: ridelab.LinearModel, omega: np.ndarray) -> np.ndarray:
         s = 1j * w
         Q = np.linalg.solve(model.M * s**2 + model.C * s + model.K, model.Kr + s * model.Cr)
         H[k] = (Dq + s * Dv + s**2 * Da) @ Q + Er + s * Erd
-    return H
+    return np.moveaxis(H, 0, -1)
 
 
 def relative(a: np.ndarray, b: np.ndarray) -> float:
     """Largest difference relative to the largest value of the same channel and input."""
-    scale = np.max(np.abs(b), axis=0, keepdims=True)
+    scale = np.max(np.abs(b), axis=-1, keepdims=True)
     return float(np.max(np.abs(a - b) / np.maximum(scale, 1e-300)))
 
 
@@ -112,30 +112,30 @@ def test_the_root_found_half_car_has_a_double_eigenvalue(critical):
 def test_every_frequency_response_path_equals_the_direct_solve(make):
     model = make()
     reference = direct(model, OMEGA)
-    one = ridelab.frequency_response(model, OMEGA).H
+    one = ridelab.frequency_response(model, OMEGA).fresp
     assert relative(one, reference) < 1e-9
-    batch = ridelab.frequency_response_batch([model, model], OMEGA)
+    batch = ridelab.frequency_response_batch([model, model], OMEGA).fresp
     assert relative(batch[0], reference) < 1e-9
     assert relative(batch[1], reference) < 1e-9
     # the road with its delays, and the harmonic steady state, are sums of the same columns
     speed = 15.0
     delays = ridelab.input_lags(model) / speed
-    road = ridelab.road_frequency_response(model, OMEGA, speed).H[:, :, 0]
-    expected = np.einsum("kpm,km->kp", reference, np.exp(-1j * OMEGA[:, None] * delays))
+    road = ridelab.road_frequency_response(model, OMEGA, speed).fresp[:, 0, :]
+    expected = np.einsum("pmk,km->pk", reference, np.exp(-1j * OMEGA[:, None] * delays))
     assert relative(road, expected) < 1e-9
     w = float(OMEGA[60])
-    amplitude, phase = ridelab.harmonic_steady_state(model, w, 0.01, w * delays)
-    phasor = reference[60] @ np.exp(-1j * w * delays)
+    steady = ridelab.harmonic_steady_state(model, w, 0.01, w * delays)
+    phasor = reference[:, :, 60] @ np.exp(-1j * w * delays)
     expected = 0.01 * phasor
-    got = amplitude * np.exp(1j * phase)
+    got = steady.amplitude * np.exp(1j * steady.phase)
     assert np.max(np.abs(got - expected)) < 1e-9 * np.max(np.abs(expected))
 
 
 def test_a_well_damped_batch_member_is_unaffected_by_a_defective_one(critical):
     # the fallback is per variant: the ordinary half car keeps its pole-residue numbers
     ordinary = ridelab.build_model(HALF)
-    alone = ridelab.frequency_response(ordinary, OMEGA).H
-    batch = ridelab.frequency_response_batch([critical, ordinary], OMEGA)
+    alone = ridelab.frequency_response(ordinary, OMEGA).fresp
+    batch = ridelab.frequency_response_batch([critical, ordinary], OMEGA).fresp
     assert relative(batch[1], alone) < 1e-13
     assert relative(batch[0], direct(critical, OMEGA)) < 1e-9
 
@@ -157,7 +157,7 @@ def ride_reference(model, spectrum, speed: float) -> dict[str, float]:
     )
     H = direct(model, 2 * np.pi * f)
     index = [model.channel_labels.index(o) for o in outputs]
-    T = np.einsum("kpm,km->pk", H[:, index], np.exp(-1j * 2 * np.pi * f[:, None] * delays))
+    T = np.einsum("pmk,km->pk", H[index], np.exp(-1j * 2 * np.pi * f[:, None] * delays))
     psd = spectrum.psd(f / speed) / speed * np.abs(T) ** 2
     rms = np.sqrt(psd @ weights)
     weighted = np.sqrt((psd[0] * weighting_magnitude("Wk", f) ** 2) @ weights)

@@ -36,32 +36,32 @@ def test_frf_equals_python_control_and_scipy(template):
     model = build_model(find(vehicles(template), lambda v: True))
     outputs = [c for c in model.channel_labels if not c.endswith("_acceleration")][:12]
     omega = np.geomspace(0.5, 300.0, 200)
-    ours = frequency_response(model, omega, outputs).H
+    ours = frequency_response(model, omega, outputs).fresp  # (p, m, K)
     system = displacement_input_form(model, outputs)
     sys = control.ss(system.A, system.B, system.Cy, system.Dy)
     peer = control.frequency_response(sys, omega)
     H = peer.magnitude * np.exp(1j * peer.phase)  # (p, m, K)
-    H = np.moveaxis(H.reshape(len(outputs), model.n_inputs, omega.size), -1, 0)
-    H = H + 1j * omega[:, None, None] * system.Ey[None]
-    # relative to each output's largest response over frequencies and inputs
-    scale = np.max(np.abs(ours), axis=(0, 2), keepdims=True)
+    H = H.reshape(len(outputs), model.n_inputs, omega.size)
+    H = H + 1j * omega[None, None, :] * system.Ey[:, :, None]
+    # relative to each output's largest response over inputs and frequencies
+    scale = np.max(np.abs(ours), axis=(1, 2), keepdims=True)
     assert np.max(np.abs(ours - H) / np.maximum(scale, 1e-300)) < 1e-10
     # scipy.signal.freqresp, one input at a time (SISO only)
     for j in range(model.n_inputs):
         siso = (system.A, system.B[:, j : j + 1], system.Cy[:1], system.Dy[:1, j : j + 1])
         _, h = scipy.signal.freqresp(siso, omega)
         h = h + 1j * omega * system.Ey[0, j]
-        assert np.max(np.abs(ours[:, 0, j] - h)) < 1e-9 * np.max(np.abs(h))
+        assert np.max(np.abs(ours[0, j, :] - h)) < 1e-9 * np.max(np.abs(h))
 
 
 def test_road_frf_with_the_delay_is_the_closed_form():
     model = build_model(load_vehicle())
     V, omega = 50 / 3.6, np.geomspace(0.5, 60, 300)
-    per_wheel = frequency_response(model, omega, ["body.pitch"]).H[:, 0, :]
+    per_wheel = frequency_response(model, omega, ["body.pitch"]).fresp[0, :, :]
     tau = input_lags(model) / V
-    expected = per_wheel[:, 0] + per_wheel[:, 1] * np.exp(-1j * omega * tau[1])
+    expected = per_wheel[0, :] + per_wheel[1, :] * np.exp(-1j * omega * tau[1])
     np.testing.assert_allclose(
-        road_frequency_response(model, omega, V, ["body.pitch"]).H[:, 0, 0], expected
+        road_frequency_response(model, omega, V, ["body.pitch"]).fresp[0, 0, :], expected
     )
     # bounce-pitch with J = m a b and a = b: pure bounce of an SDOF, zeros where the delay cancels
     a, k, c, m = 1.2, 2e4, 1e3, 1000.0
@@ -73,7 +73,7 @@ def test_road_frf_with_the_delay_is_the_closed_form():
     )
     s = 1j * omega
     sdof = (c * s + k) / (m * s**2 + 2 * c * s + 2 * k)
-    H = road_frequency_response(build_model(car), omega, V, ["body.bounce"]).H[:, 0, 0]
+    H = road_frequency_response(build_model(car), omega, V, ["body.bounce"]).fresp[0, 0, :]
     np.testing.assert_allclose(H, sdof * (1 + np.exp(-s * 2 * a / V)), rtol=1e-12)
 
 
@@ -82,7 +82,7 @@ def test_quarter_car_transmissibility():
         load_vehicle("barton2018-quarter").with_parameters({"wheel.damping": 800.0})
     )
     f = np.geomspace(1e-3, 30, 20000)
-    T = np.abs(frequency_response(model, 2 * np.pi * f, ["body.bounce"]).H[:, 0, 0])
+    T = np.abs(frequency_response(model, 2 * np.pi * f, ["body.bounce"]).fresp[0, 0, :])
     assert T[0] == pytest.approx(1.0, abs=1e-5)
     body = modal_analysis(model).modes[0]
     peak = f[np.argmax(T)]
@@ -100,11 +100,14 @@ def test_transfer_function_polynomials(name):
         assert np.polyval(tf.denominator, s) == pytest.approx(det, rel=1e-10)
     omega = np.geomspace(0.5, 100, 50)
     np.testing.assert_allclose(
-        tf(1j * omega), frequency_response(model, omega, outputs).H, rtol=1e-8, atol=1e-14
+        tf.response(1j * omega),
+        frequency_response(model, omega, outputs).fresp,
+        rtol=1e-8,
+        atol=1e-14,
     )
     # python-control export of one entry
     sys = tf.to_control("body.bounce", model.inputs[0])
-    np.testing.assert_allclose(sys(1j * omega), tf(1j * omega)[:, 0, 0], rtol=1e-10)
+    np.testing.assert_allclose(sys(1j * omega), tf.response(1j * omega)[0, 0, :], rtol=1e-10)
 
 
 def test_palli_bounce_transfer_function_has_the_papers_form():
@@ -167,9 +170,11 @@ def test_pole_residue_and_second_order_solve_agree(template):
 
     model = build_model(find(vehicles(template), lambda v: True))
     omega = np.geomspace(0.1, 500.0, 300)
-    a = frequency_response(model, omega).H
-    b = _direct_response(LinearStack.from_models([model]), np.array([0]), omega)[0]
-    scale = np.max(np.abs(b), axis=(0, 2), keepdims=True)
+    a = frequency_response(model, omega).fresp  # (p, m, K)
+    b = np.moveaxis(
+        _direct_response(LinearStack.from_models([model]), np.array([0]), omega)[0], 0, -1
+    )  # (K, p, m) -> (p, m, K)
+    scale = np.max(np.abs(b), axis=(1, 2), keepdims=True)
     assert np.max(np.abs(a - b) / np.maximum(scale, 1e-300)) < 1e-11
 
 
@@ -218,11 +223,11 @@ def test_batch_frequency_response_equals_one_by_one():
     ]
     omega = np.geomspace(0.5, 200.0, 120)
     outputs = ["body.bounce_acceleration", "wheel.tire_force"]
-    H = frequency_response_batch(models, omega, outputs)
-    assert H.shape == (9, 120, 2, 1)
+    fresp = frequency_response_batch(models, omega, outputs).fresp
+    assert fresp.shape == (9, 2, 1, 120)
     for i in (0, 4, 8):
-        single = frequency_response(models[i], omega, outputs).H
-        np.testing.assert_allclose(H[i], single, rtol=1e-11, atol=1e-12 * np.abs(single).max())
+        single = frequency_response(models[i], omega, outputs).fresp
+        np.testing.assert_allclose(fresp[i], single, rtol=1e-11, atol=1e-12 * np.abs(single).max())
 
 
 def test_batch_frequency_response_of_models_with_other_channels():
@@ -238,9 +243,9 @@ def test_batch_frequency_response_of_models_with_other_channels():
     models[1] = models[1].with_channels([extra])
     omega = np.geomspace(0.5, 200.0, 40)
     outputs = ["wheel.tire_force", "body.bounce_acceleration"]
-    H = frequency_response_batch(models, omega, outputs)
+    fresp = frequency_response_batch(models, omega, outputs).fresp
     for i in range(3):
-        single = frequency_response(models[i], omega, outputs).H
-        np.testing.assert_allclose(H[i], single, rtol=1e-11, atol=1e-12 * np.abs(single).max())
+        single = frequency_response(models[i], omega, outputs).fresp
+        np.testing.assert_allclose(fresp[i], single, rtol=1e-11, atol=1e-12 * np.abs(single).max())
     with pytest.raises(ModelError, match="unknown channel 'spread'"):
         frequency_response_batch(models[::-1], omega, ["spread"])

@@ -42,7 +42,7 @@ def test_eigenvalues_match_control_damp_and_scipy(template, data):
     pairs = sorted(zip(wn, zeta, poles, strict=True), key=lambda t: t[0])
     pairs = [(w, z) for w, z, p in pairs if p.imag > 1e-10 * scale]
     for mode, (w, z) in zip(result.modes, pairs, strict=True):
-        assert mode.natural_frequency == pytest.approx(w, rel=1e-9)
+        assert mode.natural_frequency_rad_s == pytest.approx(w, rel=1e-9)
         assert mode.damping_ratio == pytest.approx(z, rel=1e-7, abs=1e-12)
     # SciPy's quadratic eigenvalue route: det(M s^2 + C s + K) through the generalised pencil
     n = model.n_dof
@@ -58,7 +58,9 @@ def test_undamped_frequencies_match_scipy_eigvals(template):
     model = build_model(find(vehicles(template), lambda v: True))
     result = modal_analysis(model)
     w2 = np.sort(np.real(scipy.linalg.eigvals(np.linalg.solve(model.M, model.K))))
-    np.testing.assert_allclose([m.frequency for m in result.undamped], np.sqrt(w2), rtol=1e-10)
+    np.testing.assert_allclose(
+        [m.frequency_rad_s for m in result.undamped], np.sqrt(w2), rtol=1e-10
+    )
 
 
 def test_two_dof_bounce_pitch_closed_form():
@@ -77,7 +79,7 @@ def test_two_dof_bounce_pitch_closed_form():
     A, B, C = m * J, -((kf * a * a + kr * b * b) * m + (kf + kr) * J), kf * kr * (a + b) ** 2
     w2 = np.sort(np.roots([A, B, C]).real)
     np.testing.assert_allclose(
-        [mode.frequency for mode in result.undamped], np.sqrt(w2), rtol=1e-12
+        [mode.frequency_rad_s for mode in result.undamped], np.sqrt(w2), rtol=1e-12
     )
     for mode, w2_i in zip(result.undamped, w2, strict=True):
         # first row of (K - w^2 M) phi = 0: (kf + kr - m w^2) z + (kr b - kf a) theta = 0
@@ -97,5 +99,5 @@ def test_single_dof_damping_ratio_closed_form():
         wheel=Corner(spring_rate=k, damping=c, unsprung_mass=1e-3, tire_rate=1e12),
     )
     body = modal_analysis(build_model(car)).modes[0]
-    assert body.natural_frequency == pytest.approx(np.sqrt(k / m), rel=1e-6)
+    assert body.natural_frequency_rad_s == pytest.approx(np.sqrt(k / m), rel=1e-6)
     assert body.damping_ratio == pytest.approx(c / (2 * np.sqrt(k * m)), rel=1e-6)

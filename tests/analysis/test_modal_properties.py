@@ -32,8 +32,8 @@ def test_positive_dampers_make_every_mode_decay(template, data):
     assert np.all(result.eigenvalues.real < 0)
     for mode in result.modes:
         assert 0 < mode.damping_ratio < 1
-        assert mode.damped_frequency == pytest.approx(
-            mode.natural_frequency * np.sqrt(1 - mode.damping_ratio**2), rel=1e-9
+        assert mode.damped_frequency_rad_s == pytest.approx(
+            mode.natural_frequency_rad_s * np.sqrt(1 - mode.damping_ratio**2), rel=1e-9
         )
 
 
@@ -44,7 +44,7 @@ def test_undamped_shapes_are_mass_and_stiffness_orthogonal(template, data):
     result = modal_analysis(model)
     phi = np.column_stack([mode.shape for mode in result.undamped])
     np.testing.assert_allclose(phi.T @ model.M @ phi, np.eye(model.n_dof), atol=1e-10)
-    w2 = np.array([mode.frequency**2 for mode in result.undamped])
+    w2 = np.array([mode.frequency_rad_s**2 for mode in result.undamped])
     np.testing.assert_allclose(phi.T @ model.K @ phi, np.diag(w2), atol=1e-8 * w2.max())
 
 

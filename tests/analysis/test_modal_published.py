@@ -23,8 +23,8 @@ def test_rao_automobile_frequencies_and_nodes():
     result = modes_of("rao-car")
     bounce, pitch = result.undamped
     assert (bounce.label, pitch.label) == ("bounce", "pitch")
-    assert bounce.frequency == pytest.approx(5.8593, abs=5e-5)
-    assert pitch.frequency == pytest.approx(9.4341, abs=5e-5)
+    assert bounce.frequency_rad_s == pytest.approx(5.8593, abs=5e-5)
+    assert pitch.frequency_rad_s == pytest.approx(9.4341, abs=5e-5)
     assert bounce.node == pytest.approx(-2.6461, abs=5e-5)
     assert pitch.node == pytest.approx(+0.3061, abs=5e-5)
     assert result.proportional_damping  # no damping at all
@@ -38,10 +38,10 @@ def test_thomson_example_5_3_2_frequencies_and_amplitude_ratio():
     # second frequency is checked to the book's 1.44 cps.
     result = modes_of("thomson-car")
     bounce, pitch = result.undamped
-    assert bounce.frequency == pytest.approx(6.90, abs=0.005)
+    assert bounce.frequency_rad_s == pytest.approx(6.90, abs=0.005)
     assert bounce.frequency_hz == pytest.approx(1.10, abs=0.005)
     assert pitch.frequency_hz == pytest.approx(1.44, abs=0.005)
-    assert pitch.frequency == pytest.approx(9.06, abs=0.01)
+    assert pitch.frequency_rad_s == pytest.approx(9.06, abs=0.01)
     # x/theta in the book's convention equals our node position (spring 1 at the front)
     assert bounce.node / FT == pytest.approx(-14.6, abs=0.05)
 
@@ -59,8 +59,8 @@ def test_edwards_penney_two_axle_car():
         rear=Corner(distance_to_cg=4 * FT, spring_rate=2000 * lbf_ft, damping=0.0),
     )
     low, high = modes_of(car).undamped
-    assert low.frequency == pytest.approx(6.13, abs=0.005)
-    assert high.frequency == pytest.approx(10.31, abs=0.01)
+    assert low.frequency_rad_s == pytest.approx(6.13, abs=0.005)
+    assert high.frequency_rad_s == pytest.approx(10.31, abs=0.01)
 
 
 def test_ctms_quarter_bus_poles_and_damping():
@@ -78,7 +78,7 @@ def test_ctms_quarter_bus_poles_and_damping():
     # damping ratio and natural frequency follow from the printed poles
     printed = complex(-0.1098, 5.2504)
     assert body.damping_ratio == pytest.approx(-printed.real / abs(printed), rel=1e-3)
-    assert body.natural_frequency == pytest.approx(abs(printed), rel=1e-4)
+    assert body.natural_frequency_rad_s == pytest.approx(abs(printed), rel=1e-4)
     assert result.stable and not result.proportional_damping
 
 
@@ -89,8 +89,8 @@ def test_barton_fieldhouse_quarter_car():
     # equation has 4786 for the exact 4782.95, so its roots are off in the 4th digit.
     result = modes_of("barton2018-quarter")
     body, wheel = result.undamped
-    assert body.frequency == pytest.approx(7.87, rel=2e-3)
-    assert wheel.frequency == pytest.approx(68.73, rel=2e-3)
+    assert body.frequency_rad_s == pytest.approx(7.87, rel=2e-3)
+    assert wheel.frequency_rad_s == pytest.approx(68.73, rel=2e-3)
     assert body.frequency_hz == pytest.approx(1.25, abs=0.005)
     assert wheel.frequency_hz == pytest.approx(10.9, abs=0.05)
     shape = dict(zip(result.coordinates, body.shape, strict=True))

@@ -183,7 +183,8 @@ def test_nonlinear_time_step_is_checked():
 
 def test_undamped_free_vibration_conserves_energy_over_100_periods():
     model = build_model(load_vehicle("rao-car"))
-    q0, qdot0 = mode_initial_state(model, 1, amplitude=0.02)
+    initial = mode_initial_state(model, 1, amplitude=0.02)
+    q0, qdot0 = initial.q0, initial.qdot0
     period = 2 * np.pi / 5.8593
     t = time_grid(100 * period, period / 50)
     # an inactive bump stop sends the run through the nonlinear path

@@ -147,7 +147,7 @@ def test_delayed_sums_equal_the_cross_spectral_matrix(template, tracks):
     f = np.geomspace(0.3, 40.0, 97)
     outputs = ride_outputs(model)
     ours = road_response(model, spectrum, V, outputs, tracks=tracks, frequency_hz=f).psd
-    H = frequency_response(model, 2 * np.pi * f, outputs).H  # (K, p, m)
+    H = frequency_response(model, 2 * np.pi * f, outputs).fresp  # (p, m, K)
     tau = input_lags(model) / V
     y = np.array([position[1] for position in model.input_positions])
     n = f / V
@@ -161,7 +161,7 @@ def test_delayed_sums_equal_the_cross_spectral_matrix(template, tracks):
         for k in range(model.n_inputs):
             coherence = gamma if y[j] * y[k] < 0 else np.ones_like(n)
             S = spectrum.psd(n) / V * coherence * np.exp(-2j * np.pi * f * (tau[j] - tau[k]))
-            expected += np.real(H[:, :, j] * S[:, None] * np.conj(H[:, :, k])).T
+            expected += np.real(H[:, j, :] * S[None, :] * np.conj(H[:, k, :]))
     np.testing.assert_allclose(ours, expected, rtol=1e-10, atol=1e-12 * np.abs(expected).max())
 
 

@@ -125,10 +125,11 @@ def test_undamped_free_response_from_a_mode_stays_in_that_mode(name):
     # q(t) = phi cos(w t) exactly for an undamped system started at rest on mode phi.
     model = build_model(load_vehicle(name))
     for number, mode in enumerate(modal_analysis(model).undamped, start=1):
-        q0, qdot0 = mode_initial_state(model, number, amplitude=0.01)
-        t = time_grid(5.0, min(1e-3, 0.05 / mode.frequency))
+        initial = mode_initial_state(model, number, amplitude=0.01)
+        q0, qdot0 = initial.q0, initial.qdot0
+        t = time_grid(5.0, min(1e-3, 0.05 / mode.frequency_rad_s))
         result = simulate(model, t, q0=q0, qdot0=qdot0, outputs=list(model.coordinates))
-        expected = q0[:, None] * np.cos(mode.frequency * t)[None, :]
+        expected = q0[:, None] * np.cos(mode.frequency_rad_s * t)[None, :]
         np.testing.assert_allclose(result.outputs, expected, atol=1e-10)
 
 
@@ -150,7 +151,8 @@ def test_steady_state_amplitude_under_a_sine_road(template, rear_phase):
     )
     lags = input_lags(model)
     phases = road.wavenumber * lags if rear_phase is None else np.where(lags > 0, rear_phase, 0.0)
-    amplitude, phase = harmonic_steady_state(model, omega, road.amplitude, phases, outputs)
+    steady = harmonic_steady_state(model, omega, road.amplitude, phases, outputs)
+    amplitude, phase = steady.amplitude, steady.phase
     # closed form: the last whole periods follow amplitude * sin(omega t + phase)
     tail = t > t[-1] - 5 * 2 * np.pi / omega
     for i in range(len(outputs)):
@@ -179,11 +181,14 @@ def test_free_response_psd_peaks_at_the_damped_frequencies():
     for name, model in lightly_damped_models():
         modes = modal_analysis(model)
         for number, undamped in enumerate(modes.undamped, start=1):
-            damped = min(modes.modes, key=lambda m: abs(m.natural_frequency - undamped.frequency))
+            damped = min(
+                modes.modes, key=lambda m: abs(m.natural_frequency_rad_s - undamped.frequency_rad_s)
+            )
             if damped.damping_ratio > 0.2:
                 continue
-            q0, qdot0 = mode_initial_state(model, number)
-            dt = min(1e-3, 0.05 / undamped.frequency)
+            initial = mode_initial_state(model, number)
+            q0, qdot0 = initial.q0, initial.qdot0
+            dt = min(1e-3, 0.05 / undamped.frequency_rad_s)
             t = time_grid(60.0, dt)
             result = simulate(model, t, q0=q0, qdot0=qdot0, outputs=list(model.coordinates))
             channel = model.coordinates[int(np.argmax(np.abs(undamped.normalized_shape())))]
@@ -208,13 +213,15 @@ def test_paper_vehicle_free_response_psd():
     model = build_model(load_vehicle("palli2022-innova"))
     modes = modal_analysis(model).modes
     t = time_grid(60.0, 1e-3)
-    q0, qdot0 = mode_initial_state(model, 1)
+    initial = mode_initial_state(model, 1)
+    q0, qdot0 = initial.q0, initial.qdot0
     result = simulate(model, t, q0=q0, qdot0=qdot0)
     for channel in ("body.bounce", "body.pitch"):
         spectrum = psd(result[channel], 1 / result.dt, window="boxcar", detrend=False)
         assert abs(psd_peaks(spectrum)[0] - modes[0].damped_frequency_hz) <= spectrum.resolution
     # pitch: the PSD peak agrees with the Laplace transform of the simulated free response
-    q0, qdot0 = mode_initial_state(model, 2)
+    initial = mode_initial_state(model, 2)
+    q0, qdot0 = initial.q0, initial.qdot0
     result = simulate(model, t, q0=q0, qdot0=qdot0)
     spectrum = psd(result["body.pitch"], 1 / result.dt, window="boxcar", detrend=False)
     system = displacement_input_form(model, ["body.pitch"])
@@ -280,7 +287,7 @@ def test_result_writes_csv_and_parquet(tmp_path):
 
     csv = pd.read_csv(result.write(tmp_path / "r.csv"))
     parquet = pd.read_parquet(result.write(tmp_path / "r.parquet"))
-    assert list(csv.columns) == ["time", *result.channels]
+    assert list(csv.columns) == ["time", *result.output_labels]
     np.testing.assert_array_equal(csv["body.bounce"].to_numpy(), result["body.bounce"])
     np.testing.assert_array_equal(
         parquet["wheel.tire_force"].to_numpy(), result["wheel.tire_force"]
@@ -312,7 +319,7 @@ def test_batch_equals_one_by_one_on_every_template_and_channel(template):
     spec = "iso8608:class=D,seed=3" + (",tracks=correlated" if template == "full-car" else "")
     road = wheel_inputs(models[0], parse_road(spec), 15.0, t)
     batch = simulate_batch(models, t, road, store=True)
-    assert batch.channels == models[0].channel_labels
+    assert batch.output_labels == models[0].channel_labels
     for i in (0, 1, 37, 69):
         single = simulate(models[i], t, road)
         assert relative_error(batch.outputs[i], single.outputs) < 1e-11
@@ -370,8 +377,9 @@ def test_free_response_psd_peak_is_where_the_transform_peaks():
     for name, model in models:
         modes = modal_analysis(model)
         for number, undamped in enumerate(modes.undamped, start=1):
-            q0, qdot0 = mode_initial_state(model, number)
-            dt = min(1e-3, 0.05 / undamped.frequency)
+            initial = mode_initial_state(model, number)
+            q0, qdot0 = initial.q0, initial.qdot0
+            dt = min(1e-3, 0.05 / undamped.frequency_rad_s)
             result = simulate(model, time_grid(60.0, dt), q0=q0, qdot0=qdot0)
             channel = model.coordinates[int(np.argmax(np.abs(undamped.normalized_shape())))]
             spectrum = psd(result[channel], 1 / dt, window="boxcar", detrend=False)
@@ -384,7 +392,9 @@ def test_free_response_psd_peak_is_where_the_transform_peaks():
                 spectrum.resolution,
             )
             assert abs(psd_peaks(spectrum)[0] - expected) <= spectrum.resolution, (name, number)
-            damped = min(modes.modes, key=lambda m: abs(m.natural_frequency - undamped.frequency))
+            damped = min(
+                modes.modes, key=lambda m: abs(m.natural_frequency_rad_s - undamped.frequency_rad_s)
+            )
             heavy += damped.damping_ratio > 0.2
     assert heavy >= 8
 

@@ -160,7 +160,7 @@ def test_blocks_join_seamlessly():
     assert t.size == 2 * _BLOCK + 1
     road = wheel_inputs(model, parse_road("iso8608:class=C,seed=4"), 20.0, t)
     result = simulate(model, t, road)
-    assert result.outputs.shape == (len(result.channels), t.size)
+    assert result.outputs.shape == (len(result.output_labels), t.size)
     assert not result.outputs.flags.writeable
     n = _BLOCK + 2
     head = simulate(

@@ -37,7 +37,7 @@ def test_modes_json_contract(capsys):
     mode = data["undamped_modes"][0]
     assert set(mode) == {"label", "frequency_rad_s", "frequency_hz", "shape", "node_m"}
     expected = modal_analysis(build_model(load_vehicle("rao-car"))).undamped[0]
-    assert mode["frequency_rad_s"] == expected.frequency  # full double precision
+    assert mode["frequency_rad_s"] == expected.frequency_rad_s  # full double precision
     assert mode["node_m"] == expected.node
     assert max(abs(v) for v in mode["shape"].values()) == 1.0
 

@@ -41,9 +41,9 @@ def test_simulate_paper_sine_road_with_rear_phase(capsys, tmp_path):
     summary = json.loads(stdout)["channels"]
     model = build_model(load_vehicle())
     omega = Sine(0.01, 5.0).wavenumber * 50 / 3.6
-    amplitude, _ = harmonic_steady_state(
+    amplitude = harmonic_steady_state(
         model, omega, 0.01, [0.0, np.pi], ["body.bounce", "body.pitch"]
-    )
+    ).amplitude
     assert summary["body.bounce"]["steady_state_amplitude"] == pytest.approx(
         amplitude[0], rel=1e-12
     )
@@ -73,9 +73,9 @@ def test_simulate_with_exact_delay_uses_the_wheelbase(capsys, tmp_path):
     model = build_model(load_vehicle())
     road = Sine(0.01, 5.0)
     phases = road.wavenumber * input_lags(model)
-    amplitude, _ = harmonic_steady_state(
+    amplitude = harmonic_steady_state(
         model, road.wavenumber * 50 / 3.6, 0.01, phases, ["body.pitch"]
-    )
+    ).amplitude
     assert code == 0
     assert json.loads(stdout)["channels"]["body.pitch"]["steady_state_amplitude"] == pytest.approx(
         amplitude[0]

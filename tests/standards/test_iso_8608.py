@@ -38,8 +38,8 @@ def test_long_profile_psd_follows_the_target_within_the_confidence_band():
     z, dx = profile.elevation_samples, 0.05
     segment = 2**14  # 819 m segments: resolution 1.2e-3 cycles/m, ~48 averages (50 % overlap)
     estimate = psd(z, 1 / dx, segment=segment)
-    band = (estimate.frequency >= N_MIN) & (estimate.frequency <= N_MAX)
-    ratio = estimate.density[band] / spectrum.psd(estimate.frequency[band])
+    band = (estimate.frequency_hz >= N_MIN) & (estimate.frequency_hz <= N_MAX)
+    ratio = estimate.density[band] / spectrum.psd(estimate.frequency_hz[band])
     # Welch with Hann and 50 % overlap: about 2 K 0.94 ... use the chi-square band of
     # nu ~ 1.9 K degrees of freedom (Welch 1967; Percival & Walden 1993, Sec. 6.17)
     K = (z.size - segment) // (segment // 2) + 1
