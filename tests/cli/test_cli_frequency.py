@@ -39,9 +39,8 @@ def test_frf_json_and_plot(capsys, tmp_path):
     data = json.loads(out)
     assert set(data) == {"frequency_hz", "magnitude", "phase_deg"}
     f = np.array(data["frequency_hz"])
-    H = frequency_response(build_model(load_vehicle("ctms-bus")), 2 * np.pi * f, ["body.bounce"]).H[
-        :, 0, 0
-    ]
+    model = build_model(load_vehicle("ctms-bus"))
+    H = frequency_response(model, 2 * np.pi * f, ["body.bounce"]).fresp[0, 0, :]
     np.testing.assert_allclose(data["magnitude"], np.abs(H), rtol=1e-12)
     np.testing.assert_allclose(data["phase_deg"], np.degrees(np.angle(H)), atol=1e-9)
 
