@@ -669,9 +669,10 @@ def _iso_8608(table: _Table) -> None:
         table.values(f"iso8608/{road_class}/psd", [f"n={v}" for v in n], spectrum.psd(n))
         table.add(f"iso8608/{road_class}/variance", "variance", spectrum.variance())
         table.add(f"iso8608/{road_class}/rms", "rms", spectrum.rms())
-    arrays = iso_8608.synthesize(
+    synthesis = iso_8608.synthesize(
         iso_8608.class_spectrum("C"), 100.0, 0.05, np.random.default_rng(1)
     )
+    arrays = (synthesis.x, synthesis.z, synthesis.amplitudes, synthesis.phases)
     for i, a in enumerate(arrays):
         a = np.asarray(a)
         table.values(

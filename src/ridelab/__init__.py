@@ -8,7 +8,7 @@ Examples
 >>> import ridelab
 >>> vehicle = ridelab.load_vehicle("rao-car")
 >>> modes = ridelab.modal_analysis(ridelab.build_model(vehicle))
->>> round(modes.undamped[0].frequency, 4)
+>>> round(modes.undamped[0].frequency_rad_s, 4)
 5.8593
 """
 

@@ -12,7 +12,16 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["renamed"]
+__all__ = ["RenamedWarning", "renamed", "warn_renamed"]
+
+
+class RenamedWarning(DeprecationWarning):
+    """A former name or form of a result was used; the message names the new one."""
+
+
+def warn_renamed(message: str, stacklevel: int = 3) -> None:
+    """Warn with a :class:`RenamedWarning` (from the caller of the function that calls this)."""
+    warnings.warn(message, RenamedWarning, stacklevel=stacklevel)
 
 
 class renamed:  # noqa: N801 - used like ``property``
@@ -56,10 +65,6 @@ class renamed:  # noqa: N801 - used like ``property``
         if obj is None:
             return self
         cls = type(obj).__name__
-        warnings.warn(
-            f"{cls}.{self.old} is renamed {cls}.{self.new}{self.note}",
-            DeprecationWarning,
-            stacklevel=2,
-        )
+        warn_renamed(f"{cls}.{self.old} is renamed {cls}.{self.new}{self.note}")
         value = getattr(obj, self.new)
         return value if self.convert is None else self.convert(value)

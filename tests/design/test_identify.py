@@ -109,7 +109,7 @@ def test_exactly_determined_data_can_have_two_exact_solutions_and_more_data_pick
     assert other.success and other.rms_relative < 1e-10
     assert other.estimates["body.mass"] == pytest.approx(1416.19, rel=1e-5)  # not 1250 kg
     assert eigenvalues(other.vehicle) == pytest.approx(eigenvalues(BOUNCE_PITCH), rel=1e-9)
-    H = frequency_response(build_model(BOUNCE_PITCH), [2 * np.pi * 1.5], ["body.bounce"]).H
+    H = frequency_response(build_model(BOUNCE_PITCH), [2 * np.pi * 1.5], ["body.bounce"]).fresp
     more = [*eigenvalues(BOUNCE_PITCH), FrfPoint("body.bounce", "front", 1.5, value=H[0, 0, 0])]
     fit = identify(BOUNCE_PITCH, bounds, more)
     for name in names:
@@ -152,7 +152,7 @@ def test_frf_points_recover_the_parameters(kind):
 
     model = build_model(QUARTER_CAR)
     f = np.array([0.8, 1.5, 3.0, 8.0, 12.0])
-    H = frequency_response(model, 2 * np.pi * f, ["body.bounce_acceleration"]).H[:, 0, 0]
+    H = frequency_response(model, 2 * np.pi * f, ["body.bounce_acceleration"]).fresp[0, 0]
     data = [
         FrfPoint("body.bounce_acceleration", "wheel", fk, value=h)
         if kind == "complex"

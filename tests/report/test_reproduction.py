@@ -117,7 +117,7 @@ def test_ridelab_values_are_the_analyses(reproduction):
     modes = modal_analysis(build_model(load_vehicle("palli2022-innova")))
     bounce, pitch = modes.modes
     row = reproduction.row
-    assert row("eq9.wd1").ridelab == pytest.approx(bounce.damped_frequency, rel=1e-12)
+    assert row("eq9.wd1").ridelab == pytest.approx(bounce.damped_frequency_rad_s, rel=1e-12)
     assert row("eq10.sigma2").ridelab == pytest.approx(pitch.eigenvalue.real, rel=1e-12)
     assert row("s31.zeta2").ridelab == pytest.approx(pitch.damping_ratio, rel=1e-12)
     assert row("s31.ratio1").ridelab == pytest.approx(modes.undamped[0].node, rel=1e-12)

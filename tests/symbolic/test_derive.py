@@ -197,7 +197,7 @@ def test_symbolic_transfer_functions_equal_the_numeric_frequency_response(preset
     for i in range(model.n_dof):
         for j in range(model.n_inputs):
             f = sp.lambdify([s], H[i, j].subs(d.values))
-            np.testing.assert_allclose(f(1j * omega), response.H[:, i, j], rtol=1e-10)
+            np.testing.assert_allclose(f(1j * omega), response.fresp[i, j], rtol=1e-10)
 
 
 def test_derivations_are_cached_by_structure():
@@ -228,7 +228,7 @@ def test_quarter_car_by_hand_equals_the_template():
     omega = np.geomspace(0.5, 300.0, 50)
     channels = ["body.bounce_acceleration", "wheel.suspension_deflection", "wheel.tire_force"]
     np.testing.assert_allclose(
-        frequency_response(by_hand, omega, outputs=channels).H,
-        frequency_response(template, omega, outputs=channels).H,
+        frequency_response(by_hand, omega, outputs=channels).fresp,
+        frequency_response(template, omega, outputs=channels).fresp,
         rtol=1e-12,
     )

@@ -15,7 +15,6 @@ by a tyre ``d`` metres behind the front one is delayed by ``d / V``: a factor
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -23,7 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._compat import renamed
+from .._compat import renamed, warn_renamed
 from .._errors import ParameterError
 from ..models._linear import LinearModel
 from ..models._stack import FirstOrderForm, LinearStack
@@ -88,20 +87,14 @@ class FrequencyResponse:
 
     def __getitem__(self, index: Any) -> NDArray[np.complex128]:
         """Index the former array ``H[v, k, i, j]`` of :func:`frequency_response_batch`."""
-        warnings.warn(
-            "frequency_response_batch returns a FrequencyResponse: index .fresp[v, i, j, k]",
-            DeprecationWarning,
-            stacklevel=2,
+        warn_renamed(
+            "frequency_response_batch returns a FrequencyResponse: index .fresp[v, i, j, k]"
         )
         return np.moveaxis(self.fresp, -1, -3)[index]
 
     def __array__(self, dtype: Any = None, copy: Any = None) -> NDArray[np.complex128]:
         """Return the former array ``H[v, k, i, j]`` of :func:`frequency_response_batch`."""
-        warnings.warn(
-            "frequency_response_batch returns a FrequencyResponse: use .fresp[v, i, j, k]",
-            DeprecationWarning,
-            stacklevel=2,
-        )
+        warn_renamed("frequency_response_batch returns a FrequencyResponse: use .fresp[v, i, j, k]")
         return np.asarray(np.moveaxis(self.fresp, -1, -3), dtype=dtype)
 
     def to_dataframe(self) -> Any:
@@ -156,11 +149,7 @@ class HarmonicResponse:
 
     def __iter__(self) -> Iterator[NDArray[np.float64]]:
         """Unpack as ``amplitude, phase`` (the former tuple; use the attributes)."""
-        warnings.warn(
-            "harmonic_steady_state returns a HarmonicResponse: use .amplitude and .phase",
-            DeprecationWarning,
-            stacklevel=2,
-        )
+        warn_renamed("harmonic_steady_state returns a HarmonicResponse: use .amplitude and .phase")
         return iter((self.amplitude, self.phase))
 
     def to_dataframe(self) -> Any:
@@ -465,11 +454,9 @@ class TransferFunction:
 
     def __call__(self, s: ArrayLike) -> NDArray[np.complex128]:
         """Evaluate all entries at ``s``, shape ``(K, p, m)``: the former order of ``response``."""
-        warnings.warn(
+        warn_renamed(
             "TransferFunction(s) is (frequency, output, input): use .response(s), "
-            "(output, input, frequency)",
-            DeprecationWarning,
-            stacklevel=2,
+            "(output, input, frequency)"
         )
         return np.moveaxis(self.response(s), -1, 0)
 

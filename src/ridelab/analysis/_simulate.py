@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import os
 import threading
-import warnings
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -25,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .._compat import renamed
+from .._compat import renamed, warn_renamed
 from .._errors import ModelError, ParameterError, unknown_name
 from .._io import write_table
 from ..models._linear import LinearModel
@@ -246,11 +245,7 @@ class InitialState:
 
     def __iter__(self) -> Iterator[FloatArray]:
         """Unpack as ``q0, qdot0`` (the former tuple; use the attributes)."""
-        warnings.warn(
-            "mode_initial_state returns an InitialState: use .q0 and .qdot0",
-            DeprecationWarning,
-            stacklevel=2,
-        )
+        warn_renamed("mode_initial_state returns an InitialState: use .q0 and .qdot0")
         return iter((self.q0, self.qdot0))
 
     def to_dataframe(self) -> Any:

@@ -750,8 +750,8 @@ def published_value(modes: ModalAnalysis, value: PublishedValue) -> float | None
     if group == "damped":
         return {
             "real_part": float(mode.eigenvalue.real),
-            "damped_frequency": mode.damped_frequency,
-            "natural_frequency": mode.natural_frequency,
+            "damped_frequency": mode.damped_frequency_rad_s,
+            "natural_frequency": mode.natural_frequency_rad_s,
             "natural_frequency_hz": mode.natural_frequency_hz,
             "damping_ratio": mode.damping_ratio,
         }[what]

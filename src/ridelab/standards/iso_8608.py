@@ -32,7 +32,6 @@ rounding; the profile is periodic with period ``N dx``.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -40,6 +39,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._compat import warn_renamed
 from .._errors import ParameterError
 
 __all__ = [
@@ -148,11 +148,7 @@ class Synthesis:
 
     def __iter__(self) -> Iterator[FloatArray]:
         """Unpack as ``x, z, amplitudes, phases`` (the former tuple; use the attributes)."""
-        warnings.warn(
-            "synthesize returns a Synthesis: use .x, .z, .amplitudes and .phases",
-            DeprecationWarning,
-            stacklevel=2,
-        )
+        warn_renamed("synthesize returns a Synthesis: use .x, .z, .amplitudes and .phases")
         return iter((self.x, self.z, self.amplitudes, self.phases))
 
     def to_dataframe(self) -> Any:
