@@ -28,6 +28,7 @@ from .analysis._discrete import (
 )
 from .analysis._frequency import (
     FrequencyResponse,
+    HarmonicResponse,
     TransferFunction,
     frequency_response,
     frequency_response_batch,
@@ -54,6 +55,7 @@ from .analysis._nonlinear import (
 )
 from .analysis._ride import (
     RideMetrics,
+    RideMetricsBatch,
     RoadResponse,
     ride_metrics,
     ride_metrics_time_domain,
@@ -63,6 +65,7 @@ from .analysis._ride_batch import ride_metrics_batch
 from .analysis._runs import ChannelSummary, RoadRun, ride_on_road, simulate_on_road
 from .analysis._simulate import (
     BatchResult,
+    InitialState,
     RoadInput,
     SimulationResult,
     check_time_step,
@@ -121,8 +124,10 @@ __all__ = [
     "DisplacementInputSystem",
     "Element",
     "FrequencyResponse",
+    "HarmonicResponse",
     "Identification",
     "Inertia",
+    "InitialState",
     "IsoRoad",
     "LinearModel",
     "ModalAnalysis",
@@ -137,6 +142,7 @@ __all__ = [
     "Quantity",
     "Ramp",
     "RideMetrics",
+    "RideMetricsBatch",
     "RidelabError",
     "RigidBody",
     "RoadFunction",
