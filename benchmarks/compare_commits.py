@@ -7,7 +7,9 @@ the timing script below once per commit, alternating, each in a fresh process wi
 commit's source first on the path (a warm-up call before each timing; the numba cache is
 each worktree's own, warmed by a first round that is not counted). The peers' times vary
 too much between runs for a ratio of ratios, so this compares ridelab with itself: per
-timing, the median over the rounds of each commit, and HEAD / BASE. Prints Markdown.
+timing, the median over the rounds of each commit, and the median over the rounds of the
+ratio HEAD / BASE within a round (the two runs of a round are adjacent in time, so a slow
+spell of the machine touches both). Prints Markdown.
 
 The timings are those of ``bench_simulate.py``, ``bench_frequency.py`` and
 ``bench_sweep.py`` for ridelab, through calls both commits have (a renamed attribute is
@@ -149,12 +151,21 @@ def main() -> None:
         finally:
             for tree in trees.values():
                 subprocess.run(["git", "worktree", "remove", "-f", str(tree)], check=False)
-    print(f"| timing ({args.rounds} rounds, medians) | {args.base} | {args.head} | ratio |")
-    print("|---|---|---|---|")
+    print(
+        f"| timing ({args.rounds} rounds, medians) | {args.base} | {args.head} "
+        "| ratio of the medians | median of the paired ratios |"
+    )
+    print("|---|---|---|---|---|")
     for key in samples["base"][0]:
         base = statistics.median(s[key] for s in samples["base"])
         head = statistics.median(s[key] for s in samples["head"])
-        print(f"| {key} | {base * 1e3:.3f} ms | {head * 1e3:.3f} ms | {head / base:.3f} |")
+        paired = statistics.median(
+            h[key] / b[key] for b, h in zip(samples["base"], samples["head"], strict=True)
+        )
+        print(
+            f"| {key} | {base * 1e3:.3f} ms | {head * 1e3:.3f} ms | {head / base:.3f} "
+            f"| {paired:.3f} |"
+        )
 
 
 if __name__ == "__main__":

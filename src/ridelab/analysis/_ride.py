@@ -752,6 +752,8 @@ def _moments(
     G, m = groups.shape[1], groups.shape[2]
     R = lam.shape[1]
     P = right.shape[1]
+    phase_cos = np.empty(m)
+    phase_sin = np.empty(m)
     cosines = np.empty(m)
     sines = np.empty(m)
     terms = np.empty((R, 4))
@@ -764,11 +766,14 @@ def _moments(
             if weight == 0.0:
                 continue
             w = omega[v, k]
+            for j in range(m):
+                angle = -w * tau[v, j]
+                phase_cos[j] = math.cos(angle)
+                phase_sin[j] = math.sin(angle)
             for g in range(G):
                 for j in range(m):
-                    angle = -w * tau[v, j]
-                    cosines[j] = math.cos(angle) * groups[v, g, j]
-                    sines[j] = math.sin(angle) * groups[v, g, j]
+                    cosines[j] = phase_cos[j] * groups[v, g, j]
+                    sines[j] = phase_sin[j] * groups[v, g, j]
                 for r in range(R):
                     which = kind[v, r]
                     if which < 0:

@@ -49,6 +49,11 @@ def gravity_loads(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
     return f_gravity
 
 
+def _stacked(arrays: list[FloatArray]) -> FloatArray:
+    """Stack arrays on a new first axis; one array is a view of it (the batch of one)."""
+    return arrays[0][None] if len(arrays) == 1 else np.stack(arrays)
+
+
 @dataclass(frozen=True, eq=False)
 class LinearStack:
     """The second-order linear forms of ``V`` variants of one model structure.
@@ -148,16 +153,15 @@ class LinearStack:
             if model.coordinates != first.coordinates or model.inputs != first.inputs:
                 raise ModelError("every model of a batch needs the same coordinates and inputs")
         labels = first.channel_labels if outputs is None else tuple(outputs)
-        chosen = first.channel_indices(labels)
+        chosen = first.channel_indices(labels) if outputs is not None else slice(None)
         if all(model.channel_labels == first.channel_labels for model in models):
-            flat = np.stack([model.channel_matrix for model in models])[:, chosen]
+            flat = _stacked([model.channel_matrix for model in models])[:, chosen]
         else:  # models with other channels: each its own lookup
             flat = np.stack(
                 [model.channel_matrix[model.channel_indices(labels)] for model in models]
             )
         rows = channel_rows(flat, first.n_inputs)
-        m = first.n_inputs
-        positions = np.full((len(models), m, 2), np.nan)
+        positions = np.full((len(models), first.n_inputs, 2), np.nan)
         for v, model in enumerate(models):
             if model.input_positions:
                 positions[v] = model.input_positions
@@ -165,18 +169,23 @@ class LinearStack:
             coordinates=first.coordinates,
             inputs=first.inputs,
             outputs=labels,
-            output_units=tuple(first.channels[i].unit for i in chosen),
-            M=np.stack([model.M for model in models]),
-            C=np.stack([model.C for model in models]),
-            K=np.stack([model.K for model in models]),
-            Kr=np.stack([model.Kr for model in models]),
-            Cr=np.stack([model.Cr for model in models]),
+            output_units=tuple(
+                ch.unit
+                for ch in (
+                    first.channels if outputs is None else map(first.channels.__getitem__, chosen)
+                )
+            ),
+            M=_stacked([model.M for model in models]),
+            C=_stacked([model.C for model in models]),
+            K=_stacked([model.K for model in models]),
+            Kr=_stacked([model.Kr for model in models]),
+            Cr=_stacked([model.Cr for model in models]),
             Dq=rows[0],
             Dv=rows[1],
             Da=rows[2],
             Er=rows[3],
             Erd=rows[4],
-            gravity=np.stack([gravity_loads(model, gravity) for model in models]),
+            gravity=_stacked([gravity_loads(model, gravity) for model in models]),
             input_positions=positions,
         )
 

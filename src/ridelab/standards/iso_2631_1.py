@@ -187,11 +187,15 @@ def weighting_squared(name: str, frequency_hz: ArrayLike) -> FloatArray:
     """
     parts = _squared_parts(weighting(name).name)
     x = (2.0 * np.pi * np.asarray(frequency_hz, dtype=float)) ** 2
-    values = np.zeros((4, *x.shape))
     column = (slice(None),) + (None,) * x.ndim
-    for coefficient in parts.T:
-        values = values * x + coefficient[column]
-    return (values[0] ** 2 + x * values[1] ** 2) / (values[2] ** 2 + x * values[3] ** 2)
+    values = np.broadcast_to(parts[:, 0][column], (4, *x.shape)).copy()
+    for coefficient in parts.T[1:]:
+        values *= x
+        values += coefficient[column]
+    values *= values
+    values[1] *= x
+    values[3] *= x
+    return (values[0] + values[1]) / (values[2] + values[3])
 
 
 def weighting_magnitude(name: str, frequency_hz: ArrayLike) -> FloatArray:
