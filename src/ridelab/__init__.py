@@ -79,6 +79,7 @@ from .analysis._spectra import Spectrum, psd, psd_peaks
 from .models._files import (
     DEFAULT_PRESET,
     list_presets,
+    load,
     load_model,
     load_structure,
     load_vehicle,
@@ -181,6 +182,7 @@ __all__ = [
     "input_lags",
     "isotropic_coherence",
     "list_presets",
+    "load",
     "load_model",
     "load_structure",
     "load_vehicle",

@@ -150,12 +150,10 @@ def simulate_on_road(
         Sine roads only: the phase lag of the rear tyres [rad], in place of the
         wheelbase delay.
     lift_off
-        Tyres cannot pull: the nonlinear path (:func:`ridelab.simulate_nonlinear`
-        with :class:`ridelab.TireLiftOff`; adaptive, slower). Otherwise the exact
-        linear path (:func:`ridelab.simulate`).
+        Tyres cannot pull: :func:`ridelab.simulate_nonlinear` with :class:`ridelab.TireLiftOff`
+        (adaptive, slower), else the exact linear :func:`ridelab.simulate`.
     initial_mode
-        Start from undamped mode ``initial_mode`` (1 = lowest, largest component
-        0.01 m or rad; :func:`ridelab.mode_initial_state`); at rest if omitted.
+        Start from that undamped mode (1 = lowest, :func:`ridelab.mode_initial_state`).
     outputs
         Channel labels to compute, all if omitted.
     psd
@@ -187,10 +185,8 @@ def simulate_on_road(
     time = time_grid(duration, step)
     road = parse_road(road) if isinstance(road, str) else road
     _check_run(road, speed, rear_phase, initial_mode)
-    q0 = qdot0 = None
-    if initial_mode is not None:
-        start = mode_initial_state(model, initial_mode)
-        q0, qdot0 = start.q0, start.qdot0
+    start = None if initial_mode is None else mode_initial_state(model, initial_mode)
+    q0, qdot0 = (None, None) if start is None else (start.q0, start.qdot0)
     result = _run(model, road, speed, time, rear_phase, lift_off, q0, qdot0, outputs)
     steady = None
     if isinstance(road, Sine) and not lift_off:  # the closed form is the linear response's

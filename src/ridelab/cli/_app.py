@@ -31,9 +31,9 @@ from ..analysis._runs import RoadRun, ride_on_road, simulate_on_road
 from ..models._files import (
     DEFAULT_PRESET,
     list_presets,
+    load,
     load_model,
     load_structure,
-    load_vehicle_or_structure,
     lowered,
 )
 from ..models._structure import Structure, lower
@@ -95,7 +95,7 @@ def check_command(
     file: Annotated[str, typer.Argument(help="The vehicle file (.toml) or a preset name.")],
 ) -> None:
     """Validate a vehicle file and print its parameters in SI units."""
-    loaded = load_vehicle_or_structure(file)
+    loaded = load(file)
     console = _console()
     if isinstance(loaded, Structure):  # a user-defined model: its parts and parameters
         structure, model = loaded, lowered(loaded, file)

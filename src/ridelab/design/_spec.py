@@ -55,7 +55,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from .._errors import ParameterError, RidelabError, did_you_mean
 from .._units import to_si, to_si_in
 from ..analysis._ride import ride_outputs
-from ..models._files import load_vehicle_or_structure
+from ..models._files import load
 from ..models._structure import Structure
 from ..models._templates import build_model
 from ..models._vehicle import Vehicle
@@ -455,7 +455,7 @@ def _load_base(vehicle: str, folder: str | Path) -> Vehicle | Structure:
     named = Path(folder) / vehicle
     where = str(named) if named.exists() or vehicle.endswith(".toml") else vehicle
     try:
-        return load_vehicle_or_structure(where)
+        return load(where)
     except RidelabError as exc:
         raise SpecError(f"vehicle: {exc}") from None
 

@@ -32,6 +32,7 @@ __all__ = [
     "Published",
     "PublishedValue",
     "list_presets",
+    "load",
     "load_model",
     "load_structure",
     "load_vehicle",
@@ -595,17 +596,38 @@ def load_structure(name_or_path: str | Path | None = None) -> Structure:
     return loaded if isinstance(loaded, Structure) else template_structure(loaded)
 
 
-def load_vehicle_or_structure(name_or_path: str | Path | None = None) -> Vehicle | Structure:
+def load(name_or_path: str | Path | None = None) -> Vehicle | Structure:
     """Load a preset or vehicle file as its :class:`Vehicle`, a model file as its parts.
 
-    For callers that take either (sweeps vary the parameters of both).
+    The one loader: :func:`load_vehicle` and :func:`load_structure` are it with the type
+    they return, and :func:`load_model` lowers what it loads. Either result takes
+    ``with_parameters`` and builds with ``build_model``.
+
+    Parameters
+    ----------
+    name_or_path
+        A preset name, a vehicle file or a model file (with ``[bodies]``, see
+        ``docs/models.md``); the default preset if None.
+
+    Returns
+    -------
+    Vehicle or Structure
 
     Raises
     ------
     VehicleFileError
         For an unknown preset or a bad file, in one line.
+
+    Examples
+    --------
+    >>> type(load("ctms-bus")).__name__, type(load("examples/seat-driver-half-car.toml")).__name__
+    ('Vehicle', 'Structure')
     """
     return _load(name_or_path)[0]
+
+
+#: The former name of :func:`load`.
+load_vehicle_or_structure = load
 
 
 def load_model(name_or_path: str | Path | None = None) -> LinearModel:
