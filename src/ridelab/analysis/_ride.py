@@ -503,9 +503,10 @@ def ride_moments(
     groups, gamma = track_mixing(stack.input_positions[:, :, 1], tracks, n, spectrum)
     ms = np.zeros((V, stack.Dq.shape[1]))
     aw = np.zeros(V)
-    trusted = forms.trusted
-    arrays = (2.0 * np.pi * f, road, squared, gamma, groups, tau, _pair_kinds(lam), trusted)
-    arrays += (lam, forms.left, forms.right, forms.D, forms.E)
+    half, left, right, paired = _upper_half(lam, forms.left, forms.right)
+    trusted = forms.trusted & paired
+    arrays = (2.0 * np.pi * f, road, squared, gamma, groups, tau, trusted)
+    arrays += (half, left, right, forms.D, forms.E)
     _moments(*(np.ascontiguousarray(a) for a in arrays), ms, aw)
     for v in np.flatnonzero(~trusted).tolist():
         omega = 2.0 * np.pi * f[v]
@@ -518,16 +519,32 @@ def ride_moments(
     return rms, weighted
 
 
-def _pair_kinds(lam: NDArray[np.complex128]) -> NDArray[np.int8]:
-    """Mark complex-conjugate eigenvalue pairs: 1 the first, -1 its partner, 0 the others.
+def _upper_half(
+    lam: NDArray[np.complex128], left: NDArray[np.complex128], right: NDArray[np.complex128]
+) -> tuple[NDArray[np.complex128], ...]:
+    """Return the modal terms of the upper half-plane, each standing for its conjugate too.
 
-    dgeev returns a complex pair as adjacent exact conjugates, the one with Im > 0 first.
+    dgeev returns a complex pair as adjacent exact conjugates, the one with Im > 0 first;
+    its partner's residue factors are the conjugates of its own, and a real eigenvalue's
+    are real, its own "partner": ``right mu + conj(right) mu'`` (:func:`_moments`) counts
+    the pair once, and a real eigenvalue twice, so its ``right`` is halved. Per variant
+    ``(V, A)`` eigenvalues, ``(V, A, m)`` left and ``(V, p, A)`` right factors, padded with
+    zero terms; and ``(V,)`` whether every eigenvalue is paired or real (else the variant
+    takes the direct solve).
     """
     first = (lam[:, :-1].imag > 0) & (lam[:, 1:] == np.conj(lam[:, :-1]))
-    kind = np.zeros(lam.shape, dtype=np.int8)
-    kind[:, :-1][first] = 1
-    kind[:, 1:][first] = -1
-    return kind
+    partner = np.zeros(lam.shape, dtype=bool)
+    partner[:, 1:] = first
+    real = lam.imag == 0
+    keep = ~partner
+    paired = np.all(~keep | real | np.concatenate([first, np.zeros((len(lam), 1), bool)], 1), 1)
+    order = np.argsort(~keep, axis=1, kind="stable")[:, : int(keep.sum(axis=1).max())]
+    valid = np.take_along_axis(keep, order, axis=1)
+    half = np.where(valid, np.take_along_axis(lam, order, axis=1), -1.0)
+    scale = np.where(np.take_along_axis(real, order, axis=1), 0.5, 1.0) * valid
+    left = np.take_along_axis(left, order[:, :, None], axis=1) * valid[:, :, None]
+    right = np.take_along_axis(right, order[:, None, :], axis=2) * scale[:, None, :]
+    return half, left, right, paired
 
 
 def ride_metrics_time_domain(
@@ -706,7 +723,6 @@ def _moments(
     gamma,
     groups,
     tau,
-    kind,
     trusted,
     lam,
     left,
@@ -727,36 +743,35 @@ def _moments(
     ``road`` holds the quadrature weights times the road's PSD and ``weighting`` the
     weighting's ``|W|^2``. Nothing of size ``(V, K, ...)`` is stored.
 
-    A conjugate pair of eigenvalues (``kind`` 1 for the first, -1 for its partner) has
-    conjugate residue factors, ``left`` and ``right`` of the partner the conjugates of the
-    first's: with ``mu, mu'`` the pair's modal terms,
-    ``right mu + conj(right) mu' = X (u + u') - Y (v - v') + j (X (v + v') + Y (u - u'))``
-    (``right = X + jY``, ``mu = u + jv``) costs half the products of two terms, and
-    ``left . e`` and ``conj(left) . e`` come from the same four real dot products.
+    The modal terms are those of the upper half-plane (:func:`_upper_half`), each
+    standing for its conjugate: with ``mu, mu'`` the modal terms of ``lam`` and
+    ``conj(lam)``, ``right mu + conj(right) mu' = X (u + u') - Y (v - v') +
+    j (X (v + v') + Y (u - u'))`` (``right = X + jY``, ``mu = u + jv``) costs half the
+    products of two terms, and ``left . e`` and ``conj(left) . e`` come from the same four
+    real dot products.
 
     Parameters
     ----------
     omega, road, weighting, gamma : (V, K) float64
     groups : (V, G, m) float64
     tau : (V, m) float64
-    kind : (V, R) int8
     trusted : (V,) bool, the variants to accumulate
-    lam : (V, R) complex128
-    left : (V, R, m) complex128
-    right : (V, p, R) complex128
+    lam : (V, A) complex128
+    left : (V, A, m) complex128
+    right : (V, p, A) complex128
     D, E : (V, p, m) float64
     ms : (V, p) float64, accumulated
     aw : (V,) float64, accumulated
     """
     V, K = omega.shape
     G, m = groups.shape[1], groups.shape[2]
-    R = lam.shape[1]
+    A = lam.shape[1]
     P = right.shape[1]
     phase_cos = np.empty(m)
     phase_sin = np.empty(m)
     cosines = np.empty(m)
     sines = np.empty(m)
-    terms = np.empty((R, 4))
+    terms = np.empty((4, A))
     sums = np.empty((G, P, 2))
     for v in range(V):
         if not trusted[v]:
@@ -774,10 +789,7 @@ def _moments(
                 for j in range(m):
                     cosines[j] = phase_cos[j] * groups[v, g, j]
                     sines[j] = phase_sin[j] * groups[v, g, j]
-                for r in range(R):
-                    which = kind[v, r]
-                    if which < 0:
-                        continue
+                for r in range(A):
                     pole = lam[v, r]
                     a = -pole.real
                     ac = 0.0
@@ -790,36 +802,29 @@ def _moments(
                         bs += li * sines[j]
                         as_ += lr * sines[j]
                         bc += li * cosines[j]
-                    # mu = (left . e) / (jw - lam), the division as conj / |.|^2
+                    # mu = (left . e) / (jw - lam), the division as conj / |.|^2, and its
+                    # partner conj(left) . e / (jw - conj(lam))
                     b = w - pole.imag
+                    b2 = w + pole.imag
                     scale = 1.0 / (a * a + b * b)
+                    scale2 = 1.0 / (a * a + b2 * b2)
                     gr, gi = ac - bs, as_ + bc
+                    hr, hi = ac + bs, as_ - bc
                     u = (gr * a + gi * b) * scale
                     vv = (gi * a - gr * b) * scale
-                    if which == 1:  # the partner: conj(left) . e / (jw - conj(lam))
-                        b2 = w + pole.imag
-                        scale2 = 1.0 / (a * a + b2 * b2)
-                        hr, hi = ac + bs, as_ - bc
-                        u2 = (hr * a + hi * b2) * scale2
-                        v2 = (hi * a - hr * b2) * scale2
-                        terms[r, 0] = u + u2
-                        terms[r, 1] = vv - v2
-                        terms[r, 2] = vv + v2
-                        terms[r, 3] = u - u2
-                    else:
-                        terms[r, 0] = u
-                        terms[r, 1] = vv
-                        terms[r, 2] = vv
-                        terms[r, 3] = u
+                    u2 = (hr * a + hi * b2) * scale2
+                    v2 = (hi * a - hr * b2) * scale2
+                    terms[0, r] = u + u2
+                    terms[1, r] = vv - v2
+                    terms[2, r] = vv + v2
+                    terms[3, r] = u - u2
                 for p in range(P):
                     re = 0.0
                     im = 0.0
-                    for r in range(R):
-                        if kind[v, r] < 0:
-                            continue
+                    for r in range(A):
                         X, Y = right[v, p, r].real, right[v, p, r].imag
-                        re += X * terms[r, 0] - Y * terms[r, 1]
-                        im += X * terms[r, 2] + Y * terms[r, 3]
+                        re += X * terms[0, r] - Y * terms[1, r]
+                        im += X * terms[2, r] + Y * terms[3, r]
                     for j in range(m):
                         # (D + jw E) e_j
                         d, e = D[v, p, j], w * E[v, p, j]
