@@ -49,13 +49,16 @@ FULL = Vehicle("full-car", Body(mass=1500.0, pitch_inertia=2500.0, roll_inertia=
                 tire_rate=200e3, track_width=1.5))
 
 
+CLOCK = getattr(time, sys.argv[1])
+
+
 def median(function, repeats):
     function()
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = CLOCK()
         function()
-        times.append(time.perf_counter() - start)
+        times.append(CLOCK() - start)
     return float(np.median(times))
 
 
@@ -118,9 +121,9 @@ def worktree(commit: str, folder: Path) -> Path:
     return folder
 
 
-def run(source: Path) -> dict[str, float]:
+def run(source: Path, clock: str) -> dict[str, float]:
     result = subprocess.run(
-        [sys.executable, "-c", TIMINGS],
+        [sys.executable, "-c", TIMINGS, clock],
         check=True,
         capture_output=True,
         text=True,
@@ -135,6 +138,13 @@ def main() -> None:
     parser.add_argument("base")
     parser.add_argument("head", nargs="?", default="HEAD")
     parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument(
+        "--clock",
+        choices=("process_time", "perf_counter"),
+        default="process_time",
+        help="the CPU time of the process (default: what a busy or shared machine takes "
+        "from it does not count) or the wall clock",
+    )
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         trees = {
@@ -143,16 +153,16 @@ def main() -> None:
         }
         try:
             for tree in trees.values():  # compile and cache the kernels: not counted
-                run(tree)
+                run(tree, args.clock)
             samples: dict[str, list[dict[str, float]]] = {"base": [], "head": []}
             for _ in range(args.rounds):
                 for name, tree in trees.items():
-                    samples[name].append(run(tree))
+                    samples[name].append(run(tree, args.clock))
         finally:
             for tree in trees.values():
                 subprocess.run(["git", "worktree", "remove", "-f", str(tree)], check=False)
     print(
-        f"| timing ({args.rounds} rounds, medians) | {args.base} | {args.head} "
+        f"| timing ({args.clock}, {args.rounds} rounds, medians) | {args.base} | {args.head} "
         "| ratio of the medians | median of the paired ratios |"
     )
     print("|---|---|---|---|---|")

@@ -16,7 +16,7 @@ from scipy.optimize import brentq
 
 import ridelab
 from ridelab import Body, Corner, Element, Inertia, Vehicle, assemble
-from ridelab.analysis._quadrature import quadrature_grid
+from ridelab.analysis import quadrature_grid
 from ridelab.models._linear import element_channels
 from ridelab.standards.iso_2631_1 import weighting_magnitude
 from ridelab.standards.iso_8608 import class_spectrum

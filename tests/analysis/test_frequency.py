@@ -23,8 +23,12 @@ from ridelab import (
     time_grid,
     wheel_inputs,
 )
-from ridelab.analysis._frequency import road_frequency_response, transfer_functions
-from ridelab.analysis._ride import ride_metrics, road_response
+from ridelab.analysis import (
+    ride_metrics,
+    road_frequency_response,
+    road_response,
+    transfer_functions,
+)
 from ridelab.standards.iso_8608 import class_spectrum
 
 control = pytest.importorskip("control")
@@ -233,7 +237,7 @@ def test_batch_frequency_response_equals_one_by_one():
 def test_batch_frequency_response_of_models_with_other_channels():
     # a model with an extra channel takes its own channel lookup; the rest share one
     from ridelab import ModelError, frequency_response_batch
-    from ridelab.models._linear import make_channel
+    from ridelab.models import make_channel
 
     base = load_vehicle("ctms-bus")
     models = [

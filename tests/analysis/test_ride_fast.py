@@ -7,12 +7,18 @@ import pytest
 from hypothesis import find, given, settings
 from tests.conftest import TEMPLATE_NAMES, vehicles
 
-from ridelab import Element, Inertia, assemble, build_model, frequency_response, load_vehicle
-from ridelab._errors import ModelError
-from ridelab.analysis._ride import quadrature_grid, ride_metrics, road_response
+from ridelab import (
+    Element,
+    Inertia,
+    ModelError,
+    assemble,
+    build_model,
+    frequency_response,
+    load_vehicle,
+)
+from ridelab.analysis import quadrature_grid, ride_metrics, road_response
 from ridelab.models._linear import element_channels
-from ridelab.roads._random import isotropic_coherence
-from ridelab.roads._wheel_inputs import input_lags
+from ridelab.roads import input_lags, isotropic_coherence
 from ridelab.standards.iso_2631_1 import weighting_magnitude
 from ridelab.standards.iso_8608 import N0, RoughnessSpectrum, class_spectrum
 

@@ -330,7 +330,7 @@ def test_batch_equals_one_by_one_on_every_template_and_channel(template):
 
 def test_batch_of_different_structures_is_rejected():
     from ridelab import ModelError
-    from ridelab.models._linear import make_channel
+    from ridelab.models import make_channel
 
     bus = build_model(load_vehicle("ctms-bus"))
     t = time_grid(0.1, 1e-3)

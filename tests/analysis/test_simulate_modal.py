@@ -27,7 +27,7 @@ from ridelab.analysis._discrete import (
     recurrence_form,
 )
 from ridelab.analysis._simulate import _step
-from ridelab.models._linear import make_channel
+from ridelab.models import make_channel
 
 
 def relative_error(a, b):

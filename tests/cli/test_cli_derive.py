@@ -11,7 +11,7 @@ import sympy as sp
 from tests.conftest import run_cli
 
 from ridelab import build_model, load_vehicle
-from ridelab.models._files import load_model
+from ridelab.models import load_model
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 SEAT = (EXAMPLES / "seat-driver-half-car.toml").read_text(encoding="utf-8")

@@ -10,7 +10,7 @@ import pytest
 from tests.conftest import run_cli as run
 
 from ridelab import build_model, frequency_response, load_vehicle
-from ridelab.analysis._ride import ride_metrics
+from ridelab.analysis import ride_metrics
 from ridelab.standards.iso_2631_1 import weighting_magnitude
 from ridelab.standards.iso_8608 import class_spectrum
 

@@ -11,14 +11,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ridelab import Body, Corner, ParameterError, RidelabError, Vehicle, build_model, modal_analysis
+from ridelab.design import Eigenvalue, FrfPoint, Mode
 from ridelab.design._identify import (
     PALLI2022_EIGENVALUES,
     Unknown,
     identify,
     palli2022_mass_inertia,
 )
-from ridelab.design._measured import Eigenvalue, FrfPoint, Mode
-from ridelab.models._files import load_vehicle
+from ridelab.models import load_vehicle
 
 BOUNCE_PITCH = Vehicle(
     "bounce-pitch",

@@ -10,7 +10,7 @@ import typer
 
 from ridelab import ParameterError, RidelabError
 from ridelab.cli._identify import identify_command, parse_unknown
-from ridelab.design._measured import Eigenvalue, FrfPoint, Mode, read_modal_data
+from ridelab.design import Eigenvalue, FrfPoint, Mode, read_modal_data
 
 PALLI = """\
 [[eigenvalue]]

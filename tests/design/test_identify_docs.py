@@ -8,7 +8,7 @@ from pathlib import Path
 
 from tests.conftest import check_python_blocks, markdown_blocks
 
-from ridelab.design._measured import parse_modal_data
+from ridelab.design import parse_modal_data
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "identify.md"
 

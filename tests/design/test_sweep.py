@@ -13,8 +13,8 @@ from tests.conftest import run_cli, vehicles
 
 import ridelab
 from ridelab import Body, Corner, ParameterError, Vehicle
-from ridelab.analysis._ride_batch import ride_metrics_batch
-from ridelab.design._optimize import optimize
+from ridelab.analysis import ride_metrics_batch
+from ridelab.design import optimize
 from ridelab.design._pareto import grid_values, non_dominated, pareto_front
 from ridelab.design._spec import design_table, load_spec, parse_spec
 from ridelab.design._sweep import evaluate_designs, read_metadata, read_results, run_sweep
@@ -401,7 +401,7 @@ dt = "1 ms"
     [("rear.spring_rate", 2e4, 4e4), ("front.distance_to_cg", 1.0, 1.4)],  # affine, not
 )
 def test_peaks_equal_a_simulation_per_design(second, low, high):
-    from ridelab.analysis._nonlinear import static_forces
+    from ridelab.analysis import static_forces
 
     vehicle = EXAMPLES / "half-car.toml"
     spec = parse_spec(PEAKS.format(vehicle=vehicle, second=second, low=low, high=high))

@@ -18,8 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ridelab.design._spec import parse_spec
-from ridelab.design._sweep import read_results, run_sweep
+from ridelab.design import parse_spec, read_results, run_sweep
 
 DASK = str(Path(sys.executable).parent / "dask")
 SPEC = """\

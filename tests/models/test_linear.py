@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ridelab import Element, Inertia, ModelError, assemble
-from ridelab.models._linear import make_channel
+from ridelab.models import make_channel
 
 
 def two_mass_chain(k1=1000.0, c1=20.0, k2=5000.0, c2=3.0, m1=2.0, m2=0.5):

@@ -59,7 +59,7 @@ def test_point_kinematics_closed_form():
 
 
 def test_relative_output_is_the_difference_of_the_point_motions():
-    from ridelab.models._structure import Output
+    from ridelab.models import Output
 
     model = build_model(beam(outputs=(Output("gap", "body.fl", "body.rr"),)))
     np.testing.assert_allclose(

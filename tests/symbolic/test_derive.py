@@ -14,8 +14,7 @@ from sympy.physics.mechanics import dynamicsymbols
 from tests.conftest import TEMPLATE_NAMES, vehicles
 
 from ridelab import ModelError, build_model, frequency_response, load_vehicle, modal_analysis
-from ridelab.models._files import load_model, load_structure
-from ridelab.models._structure import lower
+from ridelab.models import load_model, load_structure, lower
 from ridelab.symbolic import TIME, derive, lagrange_equations
 
 EXAMPLES = [  # the user-defined models among the examples (others are sweep specs, ...)
