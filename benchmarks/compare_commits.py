@@ -5,7 +5,9 @@ Run: ``.venv/bin/python benchmarks/compare_commits.py BASE [HEAD] [--rounds 5]``
 Each commit is checked out (``git worktree``) into a temporary folder, and every round runs
 the timing script below once per commit, alternating, each in a fresh process with that
 commit's source first on the path (a warm-up call before each timing; the numba cache is
-each worktree's own, warmed by a first round that is not counted). The peers' times vary
+each worktree's own, warmed by a first round that is not counted). Each timing is the
+fastest of its repeats (what the code takes, with the least of what a shared machine
+adds). The peers' times vary
 too much between runs for a ratio of ratios, so this compares ridelab with itself: per
 timing, the median over the rounds of each commit, and the median over the rounds of the
 ratio HEAD / BASE within a round (the two runs of a round are adjacent in time, so a slow
@@ -53,13 +55,15 @@ CLOCK = getattr(time, sys.argv[1])
 
 
 def median(function, repeats):
+    # the fastest of the repeats: what the code takes, with the least of what a shared
+    # machine adds (the rounds' medians below then smooth what is left)
     function()
     times = []
     for _ in range(repeats):
         start = CLOCK()
         function()
         times.append(CLOCK() - start)
-    return float(np.median(times))
+    return float(np.min(times))
 
 
 out = {}
@@ -141,9 +145,8 @@ def main() -> None:
     parser.add_argument(
         "--clock",
         choices=("process_time", "perf_counter"),
-        default="process_time",
-        help="the CPU time of the process (default: what a busy or shared machine takes "
-        "from it does not count) or the wall clock",
+        default="perf_counter",
+        help="the wall clock (default) or the CPU time of the process (every thread's)",
     )
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
@@ -162,7 +165,8 @@ def main() -> None:
             for tree in trees.values():
                 subprocess.run(["git", "worktree", "remove", "-f", str(tree)], check=False)
     print(
-        f"| timing ({args.clock}, {args.rounds} rounds, medians) | {args.base} | {args.head} "
+        f"| timing ({args.clock}, fastest of the repeats, median of {args.rounds} rounds) "
+        f"| {args.base} | {args.head} "
         "| ratio of the medians | median of the paired ratios |"
     )
     print("|---|---|---|---|---|")

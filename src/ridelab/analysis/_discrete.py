@@ -128,6 +128,10 @@ _blas_limiter: object | None = None
 def blas_one_thread() -> Iterator[None]:
     """Run BLAS on one thread inside the block (small matrices: more threads only wait).
 
+    What it buys is measured in ``benchmarks/bench_simulate.py`` (``--blas-threads 2``, and
+    its rows with the other core busy, where two BLAS threads stall: the trap of
+    ``PERFORMANCE.md``, ``expm`` of a 22 x 22 matrix 7 ms instead of 0.09 ms).
+
     The limit is the process's, so overlapping blocks (nested, or in several threads)
     share one: the first to enter sets it, the last to leave restores what was there.
     (OpenBLAS does not let a thread other than the main one raise a thread count the main

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -200,6 +201,39 @@ class PoleResidueForm:
     def trusted(self) -> NDArray[np.bool_]:
         """``(V,)``: the eigenvectors are well enough conditioned for the form."""
         return self.condition < EIGENVECTOR_CONDITION_LIMIT
+
+    @cached_property
+    def upper_half(self) -> tuple[NDArray[np.complex128], ...]:
+        """Return the modal terms of the upper half-plane, each standing for its conjugate.
+
+        dgeev returns a complex pair as adjacent exact conjugates, the one with Im > 0
+        first; its partner's residue factors are the conjugates of its own, and a real
+        eigenvalue's are real, its own "partner": ``right mu + conj(right) mu'`` (the ride
+        moments' sum) counts the pair once, and a real eigenvalue twice, so its ``right``
+        is halved. Per variant ``(V, A)`` eigenvalues, ``(V, A, m)`` left and ``(V, p, A)``
+        right factors, padded with zero terms; and ``(V,)`` whether every eigenvalue is
+        paired or real (else the variant takes the direct solve). Kept with the form.
+        """
+        lam = self.eigenvalues
+        first = (lam[:, :-1].imag > 0) & (lam[:, 1:] == np.conj(lam[:, :-1]))
+        keep = np.ones(lam.shape, dtype=bool)
+        keep[:, 1:] &= ~first  # a pair's partner
+        real = lam.imag == 0
+        leader = np.zeros(lam.shape, dtype=bool)
+        leader[:, :-1] = first
+        paired = np.all(~keep | real | leader, axis=1)
+        if np.all(keep == keep[0]):  # every variant has its pairs in the same places
+            columns = np.flatnonzero(keep[0])
+            scale = np.where(real[:, columns], 0.5, 1.0)
+            right = self.right[:, :, columns] * scale[:, None, :]
+            return lam[:, columns], self.left[:, columns], right, paired
+        order = np.argsort(~keep, axis=1, kind="stable")[:, : int(keep.sum(axis=1).max())]
+        valid = np.take_along_axis(keep, order, axis=1)
+        half = np.where(valid, np.take_along_axis(lam, order, axis=1), -1.0)
+        scale = np.where(np.take_along_axis(real, order, axis=1), 0.5, 1.0) * valid
+        left = np.take_along_axis(self.left, order[:, :, None], axis=1) * valid[:, :, None]
+        right = np.take_along_axis(self.right, order[:, None, :], axis=2) * scale[:, None, :]
+        return half, left, right, paired
 
 
 def pole_residue_form(form: FirstOrderForm) -> PoleResidueForm:

@@ -503,7 +503,7 @@ def ride_moments(
     groups, gamma = track_mixing(stack.input_positions[:, :, 1], tracks, n, spectrum)
     ms = np.zeros((V, stack.Dq.shape[1]))
     aw = np.zeros(V)
-    half, left, right, paired = _upper_half(lam, forms.left, forms.right)
+    half, left, right, paired = forms.upper_half
     trusted = forms.trusted & paired
     arrays = (2.0 * np.pi * f, road, squared, gamma, groups, tau, trusted)
     arrays += (half, left, right, forms.D, forms.E)
@@ -517,34 +517,6 @@ def ride_moments(
     undamped = np.any(_undamped_in_band(lam, low, high), axis=1)
     rms[undamped], weighted[undamped] = np.inf, np.inf
     return rms, weighted
-
-
-def _upper_half(
-    lam: NDArray[np.complex128], left: NDArray[np.complex128], right: NDArray[np.complex128]
-) -> tuple[NDArray[np.complex128], ...]:
-    """Return the modal terms of the upper half-plane, each standing for its conjugate too.
-
-    dgeev returns a complex pair as adjacent exact conjugates, the one with Im > 0 first;
-    its partner's residue factors are the conjugates of its own, and a real eigenvalue's
-    are real, its own "partner": ``right mu + conj(right) mu'`` (:func:`_moments`) counts
-    the pair once, and a real eigenvalue twice, so its ``right`` is halved. Per variant
-    ``(V, A)`` eigenvalues, ``(V, A, m)`` left and ``(V, p, A)`` right factors, padded with
-    zero terms; and ``(V,)`` whether every eigenvalue is paired or real (else the variant
-    takes the direct solve).
-    """
-    first = (lam[:, :-1].imag > 0) & (lam[:, 1:] == np.conj(lam[:, :-1]))
-    partner = np.zeros(lam.shape, dtype=bool)
-    partner[:, 1:] = first
-    real = lam.imag == 0
-    keep = ~partner
-    paired = np.all(~keep | real | np.concatenate([first, np.zeros((len(lam), 1), bool)], 1), 1)
-    order = np.argsort(~keep, axis=1, kind="stable")[:, : int(keep.sum(axis=1).max())]
-    valid = np.take_along_axis(keep, order, axis=1)
-    half = np.where(valid, np.take_along_axis(lam, order, axis=1), -1.0)
-    scale = np.where(np.take_along_axis(real, order, axis=1), 0.5, 1.0) * valid
-    left = np.take_along_axis(left, order[:, :, None], axis=1) * valid[:, :, None]
-    right = np.take_along_axis(right, order[:, None, :], axis=2) * scale[:, None, :]
-    return half, left, right, paired
 
 
 def ride_metrics_time_domain(
@@ -743,7 +715,8 @@ def _moments(
     ``road`` holds the quadrature weights times the road's PSD and ``weighting`` the
     weighting's ``|W|^2``. Nothing of size ``(V, K, ...)`` is stored.
 
-    The modal terms are those of the upper half-plane (:func:`_upper_half`), each
+    The modal terms are those of the upper half-plane
+    (:attr:`~ridelab.analysis._frequency.PoleResidueForm.upper_half`), each
     standing for its conjugate: with ``mu, mu'`` the modal terms of ``lam`` and
     ``conj(lam)``, ``right mu + conj(right) mu' = X (u + u') - Y (v - v') +
     j (X (v + v') + Y (u - u'))`` (``right = X + jY``, ``mu = u + jv``) costs half the

@@ -613,6 +613,10 @@ _helpers: dict[int, ThreadPoolExecutor] = {}
 def _helper() -> ThreadPoolExecutor:
     """Return the thread that computes outputs beside the recurrence (made on first use).
 
+    What it buys is measured in ``benchmarks/README.md`` (section 1: the default against
+    ``threads=1``, 1.3-1.6 times faster on 1e5 steps of the half and full car with all
+    outputs); the default takes it only where the outputs outweigh the states.
+
     One per process: a child forked after a call makes its own (a fork copies the
     executor but not its thread).
     """

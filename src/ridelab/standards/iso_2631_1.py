@@ -35,6 +35,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -187,15 +188,23 @@ def weighting_squared(name: str, frequency_hz: ArrayLike) -> FloatArray:
     """
     parts = _squared_parts(weighting(name).name)
     x = (2.0 * np.pi * np.asarray(frequency_hz, dtype=float)) ** 2
-    column = (slice(None),) + (None,) * x.ndim
-    values = np.broadcast_to(parts[:, 0][column], (4, *x.shape)).copy()
-    for coefficient in parts.T[1:]:
-        values *= x
-        values += coefficient[column]
-    values *= values
-    values[1] *= x
-    values[3] *= x
-    return (values[0] + values[1]) / (values[2] + values[3])
+    out = np.empty(x.size)
+    _squared(np.ascontiguousarray(x.ravel()), parts, out)
+    return out.reshape(x.shape) if x.ndim else out[0]
+
+
+@numba.njit(cache=True, nogil=True)
+def _squared(x, parts, out):  # pragma: no cover - compiled
+    """``out = (E_n^2 + x O_n^2) / (E_d^2 + x O_d^2)`` at each ``x = w^2``, by Horner."""
+    for i in range(x.size):
+        xi = x[i]
+        ne = no = de = do = 0.0
+        for d in range(parts.shape[1]):
+            ne = ne * xi + parts[0, d]
+            no = no * xi + parts[1, d]
+            de = de * xi + parts[2, d]
+            do = do * xi + parts[3, d]
+        out[i] = (ne * ne + xi * no * no) / (de * de + xi * do * do)
 
 
 def weighting_magnitude(name: str, frequency_hz: ArrayLike) -> FloatArray:
