@@ -301,12 +301,20 @@ def stack_response(
         forms = pole_residue_form(stack.first_order())
     V, p, N = forms.right.shape
     m = forms.left.shape[2]
-    residues = (forms.right[:, :, :, None] * forms.left[:, None, :, :]).transpose(0, 2, 1, 3)
-    poles = 1.0 / (1j * omega[None, :, None] - forms.eigenvalues[:, None, :])  # (V, K, N)
-    H = (poles @ residues.reshape(V, N, p * m)).reshape(V, -1, p, m)
-    H += forms.D[:, None]
-    if np.any(forms.E):
-        H += 1j * omega[None, :, None, None] * forms.E[:, None]
+    K = omega.size
+    # one product: the poles' terms, then 1 and jw for the feedthroughs D and E, as rows
+    # of the residues: [1 / (jw - lambda), 1, jw] @ [R; D; E]
+    feedthrough = [forms.D] + ([forms.E] if np.any(forms.E) else [])
+    terms = np.empty((V, K, N + len(feedthrough)), dtype=complex)
+    terms[:, :, :N] = 1.0 / (1j * omega[None, :, None] - forms.eigenvalues[:, None, :])
+    terms[:, :, N] = 1.0
+    if len(feedthrough) == 2:
+        terms[:, :, N + 1] = 1j * omega
+    residues = np.empty((V, N + len(feedthrough), p, m), dtype=complex)
+    residues[:, :N] = (forms.right[:, :, :, None] * forms.left[:, None, :, :]).transpose(0, 2, 1, 3)
+    for i, matrix in enumerate(feedthrough):
+        residues[:, N + i] = matrix
+    H = (terms @ residues.reshape(V, -1, p * m)).reshape(V, K, p, m)
     untrusted = np.flatnonzero(~forms.trusted)
     if untrusted.size:
         H[untrusted] = _direct_response(stack, untrusted, omega)

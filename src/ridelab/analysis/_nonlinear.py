@@ -49,8 +49,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError, ParameterError, unknown_name
-from ..models._linear import LinearModel
-from ..models._stack import GRAVITY, LinearStack
+from ..models._linear import GRAVITY, LinearModel
+from ..models._stack import LinearStack
 from ._simulate import SimulationResult, _uniform_step, check_time_step
 
 __all__ = [

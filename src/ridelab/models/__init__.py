@@ -29,8 +29,18 @@ from ._files import (
     published_values,
     read_vehicle_file,
 )
-from ._linear import Channel, Element, Inertia, LinearModel, StateSpace, assemble, make_channel
-from ._stack import GRAVITY, FirstOrderForm, LinearStack, gravity_loads
+from ._linear import (
+    GRAVITY,
+    Channel,
+    Element,
+    Inertia,
+    LinearModel,
+    StateSpace,
+    assemble,
+    gravity_loads,
+    make_channel,
+)
+from ._stack import FirstOrderForm, LinearStack
 from ._structure import (
     VERTICAL,
     AntiRollBar,

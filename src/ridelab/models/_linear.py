@@ -37,15 +37,20 @@ from .._errors import ModelError, unknown_name
 from ._realisation import state_space
 
 __all__ = [
+    "GRAVITY",
     "Channel",
     "Element",
     "Inertia",
     "LinearModel",
     "StateSpace",
     "assemble",
+    "gravity_loads",
 ]
 
 FloatArray = NDArray[np.float64]
+
+#: Standard acceleration of gravity [m/s^2] (ISO 80000-3).
+GRAVITY = 9.80665
 ElementKind = Literal["suspension", "tire", "anti_roll", "spring"]
 
 
@@ -313,6 +318,9 @@ class LinearModel:
         when unknown.
     channel_labels
         Derived: the labels of ``channels``, in order.
+    gravity
+        Derived, read-only: the generalised gravity loads [N, N·m] on the coordinates
+        (:func:`gravity_loads`), ``(n_dof,)``.
     channel_matrix
         Derived, read-only: the rows ``[Dq, Dv, Da, Er, Erd]`` of every channel side by
         side, shape ``(n_channels, 3 n_dof + 2 n_inputs)``, in the order of ``channels``.
@@ -334,6 +342,7 @@ class LinearModel:
     input_positions: tuple[tuple[float, float], ...] = field(default=())
     channel_labels: tuple[str, ...] = field(init=False, repr=False)
     channel_matrix: FloatArray = field(init=False, repr=False)
+    gravity: FloatArray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         n, m = len(self.coordinates), len(self.inputs)
@@ -370,6 +379,9 @@ class LinearModel:
         matrix = np.concatenate(rows or [np.zeros(0)]).reshape(len(self.channels), 3 * n + 2 * m)
         matrix.setflags(write=False)
         object.__setattr__(self, "channel_matrix", matrix)
+        loads = gravity_loads(self)
+        loads.setflags(write=False)
+        object.__setattr__(self, "gravity", loads)
 
     @property
     def n_dof(self) -> int:
@@ -449,6 +461,19 @@ class LinearModel:
             outputs=labels,
             output_units=tuple(self.channels[i].unit for i in self.channel_indices(labels)),
         )
+
+
+def gravity_loads(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
+    """Return the generalised gravity forces [N, N·m] on the coordinates, ``(n_dof,)``.
+
+    Gravity acts on every :class:`~ridelab.Inertia` of kind ``"mass"`` along its
+    velocity map (its vertical motion), downwards.
+    """
+    f_gravity = np.zeros(len(model.coordinates))
+    for inertia in model.inertias:
+        if inertia.kind == "mass":
+            f_gravity -= gravity * inertia.value * inertia.velocity_map
+    return f_gravity
 
 
 def channel_rows(matrix: FloatArray, n_inputs: int) -> tuple[FloatArray, ...]:

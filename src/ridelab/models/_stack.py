@@ -22,31 +22,20 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._errors import ModelError
-from ._linear import LinearModel, channel_rows
+from ._linear import GRAVITY, LinearModel, channel_rows, gravity_loads
 from ._realisation import displacement_input
 
-__all__ = ["GRAVITY", "FirstOrderForm", "LinearStack", "gravity_loads"]
+__all__ = ["FirstOrderForm", "LinearStack"]
 
 FloatArray = NDArray[np.float64]
-
-#: Standard acceleration of gravity [m/s^2] (ISO 80000-3).
-GRAVITY = 9.80665
 
 #: The second-order arrays of a stack, in the order of :meth:`LinearStack.arrays`.
 SECOND_ORDER_FIELDS = ("M", "C", "K", "Kr", "Cr", "Dq", "Dv", "Da", "Er", "Erd", "gravity")
 
 
-def gravity_loads(model: LinearModel, gravity: float = GRAVITY) -> FloatArray:
-    """Return the generalised gravity forces [N, N·m] on the coordinates, ``(n_dof,)``.
-
-    Gravity acts on every :class:`~ridelab.Inertia` of kind ``"mass"`` along its
-    velocity map (its vertical motion), downwards.
-    """
-    f_gravity = np.zeros(model.n_dof)
-    for inertia in model.inertias:
-        if inertia.kind == "mass":
-            f_gravity -= gravity * inertia.value * inertia.velocity_map
-    return f_gravity
+def _gravity(model: LinearModel, gravity: float) -> FloatArray:
+    """Return a model's gravity loads: its own at standard gravity, else computed."""
+    return model.gravity if gravity == GRAVITY else gravity_loads(model, gravity)
 
 
 def _stacked(arrays: list[FloatArray]) -> FloatArray:
@@ -73,7 +62,7 @@ class LinearStack:
     Er, Erd
         ``(V, p, m)``: output rows on ``r`` and ``r'``.
     gravity
-        ``(V, n)``: generalised gravity loads [N, N·m] (:func:`gravity_loads`).
+        ``(V, n)``: generalised gravity loads [N, N·m] (:func:`~ridelab.models.gravity_loads`).
     input_positions
         ``(V, m, 2)``: ``(x, y)`` [m] of each road input from the centre of mass (x
         forward, y left); NaN where the model does not say.
@@ -162,9 +151,13 @@ class LinearStack:
             )
         rows = channel_rows(flat, first.n_inputs)
         positions = np.full((len(models), first.n_inputs, 2), np.nan)
+        known: dict[tuple[tuple[float, float], ...], FloatArray] = {}  # a batch shares a few
         for v, model in enumerate(models):
             if model.input_positions:
-                positions[v] = model.input_positions
+                where = model.input_positions
+                positions[v] = (
+                    known[where] if where in known else known.setdefault(where, np.array(where))
+                )
         return cls(
             coordinates=first.coordinates,
             inputs=first.inputs,
@@ -185,7 +178,12 @@ class LinearStack:
             Da=rows[2],
             Er=rows[3],
             Erd=rows[4],
-            gravity=_stacked([gravity_loads(model, gravity) for model in models]),
+            gravity=_stacked(
+                [
+                    model.gravity if gravity == GRAVITY else gravity_loads(model, gravity)
+                    for model in models
+                ]
+            ),
             input_positions=positions,
         )
 
