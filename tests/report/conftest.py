@@ -35,8 +35,10 @@ def tiny_figures(monkeypatch):
     from matplotlib.figure import Figure
 
     import ridelab.report._figures as figures
+    import ridelab.report._render as render
 
     def tiny(data):
         return {name: Figure(figsize=(1, 1)) for name in figures.figure_names(data)}
 
-    monkeypatch.setattr(figures, "report_figures", tiny)
+    # where the page is written, which imports the function by name
+    monkeypatch.setattr(render, "report_figures", tiny)
