@@ -143,7 +143,7 @@ def test_every_template_reports(template):
     data = report_data(vehicle, **SHORT)
     assert len(data.free) == build_model(vehicle).n_dof
     pitch = "body.pitch" in data.model.coordinates
-    assert ("body.pitch" in data.frequency.outputs) == pitch
+    assert ("body.pitch" in data.frequency.output_labels) == pitch
     modes = [m for m in data.modes.undamped if m.node is not None]
     assert bool(modes) == pitch  # only a pitching body has a node
     assert data.to_dict()["vehicle"]["model"] == template
@@ -177,7 +177,7 @@ stiffness = "200 kN/m"
     )
     data = report_data(str(path), **SHORT)
     assert data.ride.rows == () and data.ride.unavailable
-    assert data.frequency.outputs == ("upper.vertical",)
+    assert data.frequency.output_labels == ("upper.vertical",)
     assert data.template == ""
 
 

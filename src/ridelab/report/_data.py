@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._compat import renamed
 from .._errors import ParameterError, RidelabError, VehicleFileError, did_you_mean
 from ..analysis._frequency import (
     frequency_response,
@@ -239,13 +240,14 @@ class FrequencySection:
     ----------
     frequency_hz
         ``(K,)`` [Hz], log-spaced.
-    outputs, units
-        The body coordinates and their units.
-    inputs
+    output_labels, output_units
+        The body coordinates and their units (formerly ``outputs`` and ``units``).
+    input_labels
         Each road input, then ``"road"`` (all tyres on one profile, delayed) when the
-        model knows where its tyres are.
-    H
-        ``(K, p, len(inputs))`` complex, per metre of road.
+        model knows where its tyres are (formerly ``inputs``).
+    fresp
+        ``(p, len(input_labels), K)`` complex, per metre of road: output, input,
+        frequency (formerly ``H``, frequency first).
     speed
         The speed of the ``"road"`` column [m/s].
     peaks
@@ -256,29 +258,36 @@ class FrequencySection:
     """
 
     frequency_hz: FloatArray
-    outputs: tuple[str, ...]
-    units: tuple[str, ...]
-    inputs: tuple[str, ...]
-    H: NDArray[np.complex128]
+    output_labels: tuple[str, ...]
+    output_units: tuple[str, ...]
+    input_labels: tuple[str, ...]
+    fresp: NDArray[np.complex128]
     speed: float
     peaks: dict[str, dict[str, tuple[float, float]]]
     numerators: dict[str, dict[str, tuple[float, ...]]]
     denominator: tuple[float, ...]
+
+    outputs = renamed("output_labels")
+    units = renamed("output_units")
+    inputs = renamed("input_labels")
+    H = renamed(
+        "fresp", lambda fresp: np.moveaxis(fresp, -1, 0), " (axes output, input, frequency)"
+    )
 
     def to_dict(self) -> dict[str, Any]:
         """Return the peaks and the transfer functions (not the sampled responses)."""
         return {
             "frequency_range_hz": [float(self.frequency_hz[0]), float(self.frequency_hz[-1])],
             "points": int(self.frequency_hz.size),
-            "outputs": list(self.outputs),
-            "inputs": list(self.inputs),
+            "outputs": list(self.output_labels),
+            "inputs": list(self.input_labels),
             "road_speed_m_s": self.speed,
             "peaks": {
                 out: {
                     inp: {"magnitude": mag, "frequency_hz": f, "unit": f"{unit}/m"}
                     for inp, (mag, f) in row.items()
                 }
-                for (out, row), unit in zip(self.peaks.items(), self.units, strict=True)
+                for (out, row), unit in zip(self.peaks.items(), self.output_units, strict=True)
             },
             "transfer_functions": {
                 "denominator": list(self.denominator),
@@ -678,18 +687,18 @@ def _frequency_section(
     omega = 2.0 * np.pi * f
     outputs = body_outputs(model)
     response = frequency_response(model, omega, outputs)
-    H = np.moveaxis(response.fresp, -1, 0)  # (frequency, output, input), as the section keeps it
+    fresp = response.fresp
     inputs = tuple(model.inputs)
     if model.input_positions and model.n_inputs > 1:
         road = road_frequency_response(model, omega, speed, outputs)
-        H = np.concatenate([H, np.moveaxis(road.fresp, -1, 0)], axis=2)
+        fresp = np.concatenate([fresp, road.fresp], axis=1)
         inputs = (*inputs, "road")
-    magnitude = np.abs(H)
+    magnitude = np.abs(fresp)
     peaks = {
         out: {
             inp: (
-                float(magnitude[np.argmax(magnitude[:, i, j]), i, j]),
-                float(f[np.argmax(magnitude[:, i, j])]),
+                float(magnitude[i, j, np.argmax(magnitude[i, j])]),
+                float(f[np.argmax(magnitude[i, j])]),
             )
             for j, inp in enumerate(inputs)
         }
@@ -703,10 +712,10 @@ def _frequency_section(
     units = tuple(model.coordinate_units[model.coordinates.index(c)] for c in outputs)
     return FrequencySection(
         frequency_hz=f,
-        outputs=outputs,
-        units=units,
-        inputs=inputs,
-        H=H,
+        output_labels=outputs,
+        output_units=units,
+        input_labels=inputs,
+        fresp=fresp,
         speed=speed,
         peaks=peaks,
         numerators=numerators,

@@ -465,14 +465,16 @@ def bode_figures(frequency: FrequencySection) -> dict[str, Any]:
         ``{output label: Figure}``.
     """
     figures = {}
-    for i, (output, unit) in enumerate(zip(frequency.outputs, frequency.units, strict=True)):
+    for i, (output, unit) in enumerate(
+        zip(frequency.output_labels, frequency.output_units, strict=True)
+    ):
         labels = [
             f"road at {frequency.speed * 3.6:.4g} km/h" if inp == "road" else inp
-            for inp in frequency.inputs
+            for inp in frequency.input_labels
         ]
         figure = bode_figure(
             frequency.frequency_hz,
-            frequency.H[:, i, :],
+            frequency.fresp[i].T,  # bode_figure takes (frequency, curve)
             label=",".join(labels),
             unit=f"{unit}/m",
         )
@@ -516,7 +518,7 @@ def figure_names(data: ReportData) -> tuple[str, ...]:
     for free in data.free:
         names += [f"free_response_{free.mode}", f"psd_{free.mode}"]
     names.append("road_response")
-    names += [f"bode_{output.replace('.', '_')}" for output in data.frequency.outputs]
+    names += [f"bode_{output.replace('.', '_')}" for output in data.frequency.output_labels]
     if data.ride.rows:
         names.append("ride")
     return tuple(names)

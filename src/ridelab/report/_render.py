@@ -158,10 +158,10 @@ def captions(data: ReportData) -> dict[str, str]:
         peaks = free.peaks_hz[free.dominant]
         marked = ", ".join(f"{p:.4g} Hz ({2 * np.pi * p:.4g} rad/s)" for p in peaks[:3]) or "none"
         out[f"psd_{free.mode}"] = f"PSD of {free.dominant} from mode {free.mode}; peaks {marked}."
-    for output in data.frequency.outputs:
+    for output in data.frequency.output_labels:
         out[f"bode_{output.replace('.', '_')}"] = f"Bode plot of {output} for each road input" + (
             " and for the road with the wheelbase delay."
-            if "road" in data.frequency.inputs
+            if "road" in data.frequency.input_labels
             else "."
         )
     return out
