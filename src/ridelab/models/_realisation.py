@@ -44,13 +44,10 @@ def displacement_input(
     ``M, C, K`` are ``(V, n, n)``, ``Kr, Cr`` ``(V, n, m)``; the output rows ``Dq, Dv, Da``
     ``(V, p, n)`` and ``Er, Erd`` ``(V, p, m)``.
     """
-    Minv = np.linalg.inv(M)
-    Minv_K, Minv_C = Minv @ K, Minv @ C
+    Minv, A, Cy = _free_response(M, C, K, Dq, Dv, Da)
     G = Minv @ Cr
     H = Minv @ (Kr - C @ G)
-    A = _state_matrix(Minv_K, Minv_C)
     B = np.concatenate([G, H], axis=1)
-    Cy = np.concatenate([Dq - Da @ Minv_K, Dv - Da @ Minv_C], axis=2)
     return A, B, Cy, Er + Dv @ G + Da @ H, Erd + Da @ G, G
 
 
@@ -71,15 +68,26 @@ def state_space(
     ``B = [[0, 0], [M^-1 Kr, M^-1 Cr]]`` and ``D = [Er + Da M^-1 Kr, Erd + Da M^-1 Cr]``;
     ``A`` and ``C`` are those of :func:`displacement_input`.
     """
-    Minv = np.linalg.inv(M)
-    Minv_K, Minv_C = Minv @ K, Minv @ C
+    Minv, A, Cy = _free_response(M, C, K, Dq, Dv, Da)
     Minv_Kr, Minv_Cr = Minv @ Kr, Minv @ Cr
     V, n, m = Kr.shape
     B = np.zeros((V, 2 * n, 2 * m))
     B[:, n:, :m], B[:, n:, m:] = Minv_Kr, Minv_Cr
-    Cy = np.concatenate([Dq - Da @ Minv_K, Dv - Da @ Minv_C], axis=2)
     D = np.concatenate([Er + Da @ Minv_Kr, Erd + Da @ Minv_Cr], axis=2)
-    return _state_matrix(Minv_K, Minv_C), B, Cy, D
+    return A, B, Cy, D
+
+
+def _free_response(
+    M: FloatArray, C: FloatArray, K: FloatArray, Dq: FloatArray, Dv: FloatArray, Da: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Return ``M^-1``, the state matrix ``A`` and the outputs' rows ``C`` on ``[q, q']``.
+
+    What both realisations share: ``C = [Dq - Da M^-1 K, Dv - Da M^-1 C]``.
+    """
+    Minv = np.linalg.inv(M)
+    Minv_K, Minv_C = Minv @ K, Minv @ C
+    Cy = np.concatenate([Dq - Da @ Minv_K, Dv - Da @ Minv_C], axis=2)
+    return Minv, _state_matrix(Minv_K, Minv_C), Cy
 
 
 def state_matrix(M: FloatArray, C: FloatArray, K: FloatArray) -> FloatArray:
