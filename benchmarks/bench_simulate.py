@@ -695,8 +695,9 @@ def lsim_rms_peak(model, time_, road, outputs) -> tuple[np.ndarray, np.ndarray]:
 def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[str, Timing]]:
     """Time each stage of ``ridelab.simulate_batch`` with the private functions."""
     from ridelab.analysis import _simulate as sim
-    from ridelab.analysis._discrete import foh_matrices, stack_displacement_input_forms
+    from ridelab.analysis._discrete import foh_matrices
     from ridelab.analysis._kernels import LANES, batch_kernel
+    from ridelab.models import LinearStack
 
     dt = float(time_[1] - time_[0])
     model = models[0]
@@ -704,30 +705,29 @@ def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[st
     t_prepare, prepared = measure(lambda: sim._prepare(model, time_, road, outputs), repeats)
     labels = prepared.system.outputs
     U, Ud = prepared.elevation, prepared.rate
-    t_stack, stacked = measure(
-        lambda: stack_displacement_input_forms(models, labels), max(1, repeats // 2)
+    t_stack, (stack, form) = measure(
+        lambda: (s := LinearStack.from_models(models, labels), s.first_order()),
+        max(1, repeats // 2),
     )
-    t_eig = measure(lambda: sim._check_batch_time_step(stacked, dt), repeats)[0]
-    t_disc, (Phi_all, F0_all, F1_all) = measure(
-        lambda: foh_matrices(stacked["A"], stacked["B"], dt), repeats
-    )
+    t_eig = measure(lambda: sim._check_batch_time_step(stack, form, dt), repeats)[0]
+    t_disc, (Phi_all, F0_all, F1_all) = measure(lambda: foh_matrices(form.A, form.B, dt), repeats)
     n_chunks = -(-n_var // LANES)
-    x0 = np.concatenate([np.zeros((n_var, model.n_dof)), -(stacked["G"] @ U[:, 0])], axis=1)
+    x0 = np.concatenate([np.zeros((n_var, model.n_dof)), -(form.G @ U[:, 0])], axis=1)
 
     def chunk_all():
-        rates = np.concatenate([stacked["Dy"], stacked["Ey"]], axis=2)
+        rates = np.concatenate([form.D, form.E], axis=2)
         return [
             sim._chunked(Phi_all, n_chunks),
             sim._chunked(F0_all, n_chunks),
             sim._chunked(F1_all, n_chunks),
-            *sim._sparse_rows(stacked["Cy"], n_chunks),
+            *sim._sparse_rows(form.C, n_chunks),
             *sim._sparse_rows(rates, n_chunks),
             sim._chunked(x0, n_chunks),
         ]
 
     t_chunk, arrays = measure(chunk_all, repeats)
     p = len(labels)
-    dense = p * (stacked["Cy"].shape[2] + stacked["Dy"].shape[2] + stacked["Ey"].shape[2])
+    dense = p * (form.C.shape[2] + form.D.shape[2] + form.E.shape[2])
     nonzero = arrays[3].shape[1] + arrays[6].shape[1]
     sumsq = np.empty((n_chunks, p, LANES))
     peak = np.empty((n_chunks, p, LANES))
@@ -746,7 +746,7 @@ def batch_breakdown(models, time_, road, outputs, repeats: int) -> list[tuple[st
             t_kernel_busy_1 = measure(kernel, repeats)[0]
     return [
         ("_prepare (first model: checks, labels, road)", t_prepare),
-        (f"stack_displacement_input_forms ({n_var} models)", t_stack),
+        (f"LinearStack.from_models + first_order ({n_var} models)", t_stack),
         ("time-step check (a bound on the fastest mode, fastest_bound)", t_eig),
         ("foh_matrices of the stack (one batched expm)", t_disc),
         (

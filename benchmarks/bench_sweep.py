@@ -117,6 +117,7 @@ def proc_cpu(pids: list[int]) -> float:
 def one_process(rows: list[dict]) -> None:
     """Cost of one chunk of 2500 designs x 3 speeds in this process, by stage."""
     from ridelab.analysis import _ride_batch as rb
+    from ridelab.analysis import pole_residue_form
     from ridelab.design._spec import design_table
     from ridelab.design._sweep import _family, evaluate_chunk
 
@@ -125,13 +126,16 @@ def one_process(rows: list[dict]) -> None:
     ids = spec.chunk_ids(0)
     evaluate_chunk(spec, ids, values)  # warm: family, numba cache
     family = _family(spec)
-    stacked = family.stack(values)
-    forms = rb.pole_residue_batch(stacked)
+    stack = family.stack(values)
+    forms = pole_residue_form(stack.first_order())
     scenario = spec.scenarios[0]
     stages = {}
     for name, call in (
         ("stack matrices (affine family)", lambda: family.stack(values)),
-        ("eigendecompositions + pole-residue forms", lambda: rb.pole_residue_batch(stacked)),
+        (
+            "eigendecompositions + pole-residue forms",
+            lambda: pole_residue_form(stack.first_order()),
+        ),
         (
             "ride metrics, 3 speeds (grids + compiled quadrature)",
             lambda: rb.evaluate_ride(
@@ -140,7 +144,7 @@ def one_process(rows: list[dict]) -> None:
                 scenario.road.spectrum,
                 scenario.speeds,
                 travel=spec.travel,
-                stacked=stacked,
+                stack=stack,
                 forms=forms,
             ),
         ),

@@ -29,7 +29,7 @@ __all__ = ["FirstOrderForm", "LinearStack"]
 
 FloatArray = NDArray[np.float64]
 
-#: The second-order arrays of a stack, in the order of :meth:`LinearStack.arrays`.
+#: The second-order arrays of a stack: those a parameter family is affine in.
 SECOND_ORDER_FIELDS = ("M", "C", "K", "Kr", "Cr", "Dq", "Dv", "Da", "Er", "Erd", "gravity")
 
 
